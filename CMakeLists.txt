@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(eyecontact VERSION 0.1.0 LANGUAGES CXX)
+
+# eyecontact: a real-time daemon that makes eye contact with a person proactively.
+# One library per module; folders under src/ and include/eyecontact/ mirror them.
+# Floors run one way: core <- devices, tracking, vision, output <- behaviour <- sim, runtime <- apps.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(EYECONTACT_WERROR "Treat compiler warnings as errors" OFF)
+option(EYECONTACT_TESTS "Build the tests" ON)
+option(EYECONTACT_BENCH "Build the benchmarks" ON)
+option(EYECONTACT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+set(EYECONTACT_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+
+# Project-wide compile options, carried by one interface target every module links.
+add_library(eyecontact_options INTERFACE)
+target_compile_options(eyecontact_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
+  -Wold-style-cast -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough)
+if(EYECONTACT_WERROR)
+  target_compile_options(eyecontact_options INTERFACE -Werror)
+endif()
+if(EYECONTACT_SANITIZE)
+  target_compile_options(eyecontact_options INTERFACE
+    -fsanitize=${EYECONTACT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(eyecontact_options INTERFACE -fsanitize=${EYECONTACT_SANITIZE})
+endif()
+
+include(cmake/EyecontactModule.cmake)
+
+add_subdirectory(src)
+
+if(EYECONTACT_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(EYECONTACT_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -1,0 +1,34 @@
+# eyecontact_module(NAME SOURCES... DEPENDS targets...)
+# Declares the module library `eyecontact_<NAME>` (alias eyecontact::<NAME>); its public headers
+# live in include/eyecontact/<NAME>/ and its sources in src/<NAME>/. A module that has only
+# headers so far (an interface the later modules implement) is an INTERFACE library.
+function(eyecontact_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  if(ARG_SOURCES)
+    add_library(eyecontact_${name} STATIC ${ARG_SOURCES})
+    target_include_directories(eyecontact_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+    target_link_libraries(eyecontact_${name} PUBLIC eyecontact_options ${ARG_DEPENDS})
+  else()
+    add_library(eyecontact_${name} INTERFACE)
+    target_include_directories(eyecontact_${name} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_link_libraries(eyecontact_${name} INTERFACE eyecontact_options ${ARG_DEPENDS})
+  endif()
+  add_library(eyecontact::${name} ALIAS eyecontact_${name})
+endfunction()
+
+# eyecontact_test(NAME SOURCES... DEPENDS targets... [LABELS labels...])
+# A GoogleTest binary registered with CTest (each TEST a CTest case). Label `threaded` puts it in
+# the ThreadSanitizer run of .ci/run.
+function(eyecontact_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE eyecontact_options ${ARG_DEPENDS} GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    PROPERTIES LABELS "unit;${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+    DISCOVERY_TIMEOUT 60)
+endfunction()

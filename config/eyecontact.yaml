@@ -1,0 +1,2 @@
+session:
+  condition: M4

@@ -1,0 +1,35 @@
+#pragma once
+// The operator log: one named spdlog logger per module, asynchronous so that no real-time
+// thread ever waits on a log write (the queue overruns its oldest message instead of blocking).
+// Levels use spdlog's syntax, "info" or "warn,laser=debug,ptu=trace", taken from the config,
+// then SPDLOG_LEVEL, then --log-level (the last one wins).
+
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+namespace eyecontact::logging {
+
+// The module loggers; one concept, one name: the same words appear in config, logs and docs.
+inline constexpr std::string_view kLoggers[] = {
+    "core", "loop", "record", "laser", "ptu", "camera", "body", "head",
+    "srm",  "fsm",  "eyes",   "speech", "sim", "control"};
+
+struct Options {
+  std::string levels = "info";  // config logging.level
+  std::string cli_levels;       // --log-level, applied last
+  std::string file;             // operator.log path, empty = stderr only
+};
+
+// Creates the loggers (idempotent: a second call re-applies levels and sinks).
+void init(const Options& options);
+// Validates a level specification; returns an error message, or empty when it is fine.
+std::string check_levels(std::string_view spec);
+// The named logger (creates a synchronous stderr logger if init() has not run, for tests).
+std::shared_ptr<spdlog::logger> get(std::string_view name);
+// Flushes every logger and stops the background thread (end of process).
+void shutdown();
+
+}  // namespace eyecontact::logging

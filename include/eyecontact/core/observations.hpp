@@ -1,0 +1,80 @@
+#pragma once
+// The messages that travel between the daemon's threads. Plain, fixed-size, trivially copyable
+// values: they go through lock-free queues sized at start-up, so nothing here may own heap memory.
+// Angles in radians, lengths in metres, stamps on the session clock.
+
+#include <array>
+#include <cstdint>
+
+#include "eyecontact/core/clock.hpp"
+#include "eyecontact/core/config.hpp"
+#include "eyecontact/core/geometry.hpp"
+
+namespace eyecontact {
+
+// One laser scan as the URG-04LX delivers it: a range per step, in millimetres; values 0..19 are
+// the sensor's error codes (PROTOCOLS.md A8), not distances.
+struct LaserScan {
+  static constexpr std::size_t kMaxSteps = 769;  // URG-04LX steps 0..768
+  Nanos stamp{0};             // host time of the scan (sensor clock mapped to the host)
+  std::uint32_t sensor_ms = 0;  // the sensor's 24-bit millisecond clock
+  std::uint32_t seq = 0;
+  std::uint16_t first_step = 0;
+  std::uint16_t count = 0;
+  std::array<std::uint16_t, kMaxSteps> ranges_mm{};
+};
+
+// A tracked person's body (BTM): ellipse centre and orientation in the room frame.
+struct BodyEstimate {
+  std::uint32_t id = 0;
+  Pose2 pose;                // x_m, y_m, yaw_rad = body orientation θ
+  double distance_m = 0.0;   // from the laser
+  double confidence = 0.0;   // 0..1
+};
+
+// Up to two people (paper Table 1).
+struct BodySet {
+  static constexpr std::size_t kMaxBodies = 2;
+  Nanos stamp{0};
+  std::uint8_t count = 0;
+  std::array<BodyEstimate, kMaxBodies> bodies{};
+};
+
+// The person's head (HDTM), room frame.
+struct HeadObservation {
+  Nanos stamp{0};
+  bool visible = false;
+  double x_m = 0.0, y_m = 0.0, z_m = 0.0;
+  double yaw_rad = 0.0, pitch_rad = 0.0, roll_rad = 0.0;
+  double confidence = 0.0;
+};
+
+// The SRM's verdict: the raw class of this frame and the recognised (debounced) situation.
+struct SituationEstimate {
+  Nanos stamp{0};
+  Situation raw = Situation::UNKNOWN;
+  Situation recognised = Situation::UNKNOWN;
+  double alpha_rad = 0.0, beta_rad = 0.0, theta_rad = 0.0;
+};
+
+// What the loop asks of the pan-tilt unit.
+struct PtuCommand {
+  enum class Kind : std::uint8_t { kMoveTo, kHalt, kHome };
+  Kind kind = Kind::kHalt;
+  std::uint32_t seq = 0;
+  double pan_rad = 0.0;
+  double tilt_rad = 0.0;
+  double speed_rad_s = 0.0;
+};
+
+// What the PTU driver reports back.
+struct PtuState {
+  Nanos stamp{0};
+  bool connected = false;
+  bool moving = false;
+  double pan_rad = 0.0;
+  double tilt_rad = 0.0;
+  std::uint32_t last_seq = 0;  // last command the unit acknowledged
+};
+
+}  // namespace eyecontact

@@ -1,0 +1,10 @@
+# One library per module, in floor order (nothing imports a module listed after it).
+add_subdirectory(core)
+add_subdirectory(devices)
+add_subdirectory(tracking)
+add_subdirectory(vision)
+add_subdirectory(output)
+add_subdirectory(behaviour)
+add_subdirectory(sim)
+add_subdirectory(runtime)
+add_subdirectory(apps)

@@ -1,0 +1,6 @@
+# devices: serial transports, the URG-04LX (SCIP 2.0) and PTU-D46 codecs, drivers and emulators.
+# Each device keeps its source list in its own folder.
+set(DEVICES_SOURCES "")
+include(${CMAKE_CURRENT_SOURCE_DIR}/scip/sources.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/ptu/sources.cmake OPTIONAL)
+eyecontact_module(devices SOURCES ${DEVICES_SOURCES} DEPENDS eyecontact::core)

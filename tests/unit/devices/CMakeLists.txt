@@ -1,0 +1,3 @@
+# Each device keeps its tests in its own folder.
+include(${CMAKE_CURRENT_SOURCE_DIR}/scip/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/ptu/tests.cmake OPTIONAL)
