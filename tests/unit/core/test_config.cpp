@@ -1,0 +1,163 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "eyecontact/core/config.hpp"
+#include "eyecontact/core/embedded_configs.hpp"
+
+namespace eyecontact {
+namespace {
+
+ConfigError parse_error(const std::string& yaml) {
+  try {
+    parse_config(yaml, "test.yaml");
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected a ConfigError for:\n" << yaml;
+  return ConfigError({});
+}
+
+TEST(Config, EmptyTextGivesDefaults) {
+  const Config c = parse_config("", "empty.yaml");
+  EXPECT_EQ(c.session.condition, Condition::M4);
+  EXPECT_DOUBLE_EQ(c.loop.rate_hz, 30.0);
+  EXPECT_DOUBLE_EQ(c.session.duration_s, 120.0);
+}
+
+TEST(Config, ReadsTypedValuesAndConvertsDegreesAtTheEdge) {
+  const Config c = parse_config(R"(
+session:
+  condition: M2
+  participant: P17
+  duration_s: 30
+loop:
+  rate_hz: 60
+  realtime_priority: 40
+  lock_memory: true
+frames:
+  laser: {x_m: 0.5, y_m: -0.25, yaw_deg: 90}
+sim:
+  seed: 42
+  situation: OFOV
+)", "t.yaml");
+  EXPECT_EQ(c.session.condition, Condition::M2);
+  EXPECT_EQ(c.session.participant, "P17");
+  EXPECT_DOUBLE_EQ(c.session.duration_s, 30.0);
+  EXPECT_DOUBLE_EQ(c.loop.rate_hz, 60.0);
+  EXPECT_EQ(c.loop.realtime_priority, 40);
+  EXPECT_TRUE(c.loop.lock_memory);
+  EXPECT_DOUBLE_EQ(c.frames.laser.x_m, 0.5);
+  EXPECT_NEAR(c.frames.laser.yaw_rad, kPi / 2, 1e-12);
+  EXPECT_EQ(c.sim.seed, 42u);
+  EXPECT_EQ(c.sim.situation, Situation::OFOV);
+}
+
+TEST(Config, UnknownKeyNamesLineColumnAndAllowedKeys) {
+  const auto e = parse_error("session:\n  condition: M1\n  duraton_s: 5\n");
+  ASSERT_EQ(e.issues().size(), 1u);
+  const ConfigIssue& i = e.issues()[0];
+  EXPECT_EQ(i.file, "test.yaml");
+  EXPECT_EQ(i.line, 3);
+  EXPECT_EQ(i.column, 3);
+  EXPECT_EQ(i.key, "session.duraton_s");
+  EXPECT_NE(i.message.find("unknown key"), std::string::npos);
+  EXPECT_NE(i.message.find("duration_s"), std::string::npos);  // the allowed keys are listed
+  EXPECT_EQ(i.to_string().rfind("test.yaml:3:3: session.duraton_s: unknown key", 0), 0u)
+      << i.to_string();
+}
+
+TEST(Config, UnknownSectionIsAnError) {
+  const auto e = parse_error("loop:\n  rate_hz: 30\nlooop:\n  rate_hz: 30\n");
+  ASSERT_EQ(e.issues().size(), 1u);
+  EXPECT_EQ(e.issues()[0].key, "looop");
+  EXPECT_EQ(e.issues()[0].line, 3);
+  EXPECT_NE(e.issues()[0].message.find("loop"), std::string::npos);
+}
+
+TEST(Config, OutOfRangeNamesTheAllowedRange) {
+  const auto e = parse_error("loop:\n  rate_hz: 5000\n");
+  ASSERT_EQ(e.issues().size(), 1u);
+  EXPECT_EQ(e.issues()[0].key, "loop.rate_hz");
+  EXPECT_EQ(e.issues()[0].line, 2);
+  EXPECT_EQ(e.issues()[0].column, 12);
+  EXPECT_NE(e.issues()[0].message.find("out of range"), std::string::npos);
+  EXPECT_NE(e.issues()[0].message.find("1 … 1000 Hz"), std::string::npos) << e.what();
+}
+
+TEST(Config, WrongTypesAreErrors) {
+  const auto e = parse_error(
+      "loop:\n  rate_hz: fast\n  realtime_priority: 1.5\n  lock_memory: maybe\n"
+      "session:\n  condition: M5\n  participant: [a, b]\n");
+  ASSERT_EQ(e.issues().size(), 5u) << e.what();
+  EXPECT_NE(std::string(e.what()).find("'fast' is not a number"), std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("'1.5' is not a whole number"), std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("'maybe' is not a boolean; allowed: true, false"),
+            std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("'M5' is not one of the allowed values: M1, M2, M3, M4"),
+            std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("session.participant: must be a single value"),
+            std::string::npos);
+}
+
+TEST(Config, SectionGivenAsValueAndValueMissing) {
+  const auto e = parse_error("loop: 30\nsession:\n  participant:\n");
+  ASSERT_EQ(e.issues().size(), 2u) << e.what();
+  EXPECT_EQ(e.issues()[0].key, "session.participant");
+  EXPECT_NE(e.issues()[0].message.find("has no value"), std::string::npos);
+  EXPECT_EQ(e.issues()[1].key, "loop");
+  EXPECT_NE(e.issues()[1].message.find("must be a mapping"), std::string::npos);
+}
+
+TEST(Config, YamlSyntaxErrorHasPosition) {
+  const auto e = parse_error("session:\n  condition: [M1\n");
+  ASSERT_EQ(e.issues().size(), 1u);
+  EXPECT_GT(e.issues()[0].line, 0);
+  EXPECT_NE(e.issues()[0].message.find("YAML syntax error"), std::string::npos);
+}
+
+TEST(Config, NegativeSeedAndScriptedUnknownAreRejected) {
+  const auto e = parse_error("sim:\n  seed: -1\n  situation: UNKNOWN\n");
+  ASSERT_EQ(e.issues().size(), 2u) << e.what();
+}
+
+TEST(Config, MissingFileIsAConfigError) {
+  try {
+    load_config_file("/nonexistent/eyecontact.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/eyecontact.yaml"), std::string::npos);
+  }
+}
+
+TEST(Config, EmitRoundTripsEveryKey) {
+  Config c = parse_config(std::string(embedded::kRobotYaml), "robot");
+  c.session.participant = "P\"9";
+  c.frames.camera.yaw_rad = deg_to_rad(-135);
+  c.sim.seed = 123456789012345ull;
+  const std::string text = emit_config(c);
+  const Config back = parse_config(text, "emitted");
+  EXPECT_EQ(emit_config(back), text);
+  EXPECT_EQ(back.session.participant, "P\"9");
+  EXPECT_NEAR(rad_to_deg(back.frames.camera.yaw_rad), -135.0, 1e-9);
+  EXPECT_EQ(back.sim.seed, 123456789012345ull);
+}
+
+TEST(Config, ShippedConfigFilesAreValid) {
+  EXPECT_NO_THROW(load_config_file("config/sim.yaml"));
+  EXPECT_NO_THROW(load_config_file("config/eyecontact.yaml"));
+  EXPECT_NO_THROW(parse_config(std::string(embedded::kSimYaml), "sim"));
+}
+
+TEST(Config, NamesRoundTrip) {
+  for (auto c : {Condition::M1, Condition::M2, Condition::M3, Condition::M4})
+    EXPECT_EQ(parse_condition(to_string(c)), c);
+  for (auto s : {Situation::CFOV, Situation::NPFOV, Situation::FPFOV, Situation::OFOV,
+                 Situation::UNKNOWN})
+    EXPECT_EQ(parse_situation(to_string(s)), s);
+  EXPECT_FALSE(parse_condition("m1").has_value());
+}
+
+}  // namespace
+}  // namespace eyecontact

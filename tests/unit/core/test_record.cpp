@@ -1,0 +1,80 @@
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "eyecontact/core/record.hpp"
+
+namespace eyecontact {
+namespace {
+
+nlohmann::json parse(Record& r) {
+  std::string_view line = r.line();
+  EXPECT_FALSE(line.empty());
+  EXPECT_EQ(line.back(), '\n');
+  return nlohmann::json::parse(line);
+}
+
+TEST(Record, BuildsOneJsonObjectPerLine) {
+  Record r(12.3456789, "state");
+  r.field("from", "IDLE").field("to", "OBSERVE").field("n", 3).field("ok", true);
+  const auto j = parse(r);
+  EXPECT_DOUBLE_EQ(j["t"].get<double>(), 12.345679);
+  EXPECT_EQ(j["type"], "state");
+  EXPECT_EQ(j["from"], "IDLE");
+  EXPECT_EQ(j["to"], "OBSERVE");
+  EXPECT_EQ(j["n"], 3);
+  EXPECT_EQ(j["ok"], true);
+  EXPECT_EQ(r.type(), "state");
+  EXPECT_FALSE(r.overflowed());
+}
+
+TEST(Record, EscapesStringsAndNullsNonFiniteNumbers) {
+  Record r(0.0, "x");
+  r.field("text", std::string_view("say \"hi\"\n\\ \x01"))
+      .field("nan", std::nan(""))
+      .field("inf", INFINITY)
+      .null_field("none");
+  const auto j = parse(r);
+  EXPECT_EQ(j["text"], "say \"hi\"\n\\ \x01");
+  EXPECT_TRUE(j["nan"].is_null());
+  EXPECT_TRUE(j["inf"].is_null());
+  EXPECT_TRUE(j["none"].is_null());
+}
+
+TEST(Record, ArraysAndObjectsNest) {
+  Record r(1.0, "episode");
+  r.begin_array("actions").element("HT").element("HS").element("RT").end_array();
+  r.begin_object("head").field("x", 1.5).begin_array("v").element(1.0).element(-2.25).end_array()
+      .end_object();
+  r.begin_array("empty").end_array();
+  r.field("after", 1);
+  const auto j = parse(r);
+  EXPECT_EQ(j["actions"], nlohmann::json::array({"HT", "HS", "RT"}));
+  EXPECT_DOUBLE_EQ(j["head"]["x"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(j["head"]["v"][1].get<double>(), -2.25);
+  EXPECT_TRUE(j["empty"].empty());
+  EXPECT_EQ(j["after"], 1);
+}
+
+TEST(Record, NumbersAreCompactAndNegativeZeroIsZero) {
+  Record r(2.0, "n");
+  r.field("a", 2.0).field("b", -0.00001).field("c", 1.25, 2);
+  const std::string line(r.line());
+  EXPECT_NE(line.find("\"t\":2,"), std::string::npos) << line;
+  EXPECT_NE(line.find("\"a\":2,"), std::string::npos) << line;
+  EXPECT_NE(line.find("\"b\":0,"), std::string::npos) << line;
+  EXPECT_NE(line.find("\"c\":1.25}"), std::string::npos) << line;
+}
+
+TEST(Record, OverflowIsFlaggedNotTruncatedSilently) {
+  Record r(0.0, "big");
+  const std::string chunk(100, 'a');
+  for (int i = 0; i < 40; ++i) r.field("k", chunk);
+  EXPECT_TRUE(r.overflowed());
+  EXPECT_LE(r.line().size(), Record::kCapacity);
+}
+
+}  // namespace
+}  // namespace eyecontact
