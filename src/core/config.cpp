@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include "eyecontact/core/logging.hpp"
+
 namespace eyecontact {
 
 // ---------------------------------------------------------------------------------------------
@@ -85,6 +87,22 @@ ConfigError::ConfigError(std::vector<ConfigIssue> issues)
 
 namespace {
 
+// Returns why a text value is not allowed, or empty when it is.
+using TextCheck = std::string (*)(std::string_view);
+
+std::string check_identifier(std::string_view s) {
+  if (s.size() > 64) return "longer than 64 characters";
+  for (char ch : s) {
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                    (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' || ch == '.';
+    if (!ok) return "allowed: letters, digits, '_', '-', '.' (it becomes part of folder names)";
+  }
+  if (s == "." || s == "..") return "'.' and '..' are not allowed";
+  return {};
+}
+
+std::string check_log_levels(std::string_view s) { return logging::check_levels(s); }
+
 template <class V>
 void pose2(V& v, const char* key, Pose2& p, const char* doc) {
   v.section(key, doc, [&] {
@@ -98,7 +116,8 @@ template <class V>
 void describe(V& v, Config& c) {
   v.section("session", "one experiment session (paper §6.3)", [&] {
     v.choice("condition", c.session.condition, kConditions, "study condition: the method ladder");
-    v.text("participant", c.session.participant, "participant id written into every record");
+    v.text("participant", c.session.participant, "participant id written into session_start",
+           check_identifier);
     v.text("log_dir", c.session.log_dir, "session folders are created under this folder");
     v.number("duration_s", c.session.duration_s, 0.1, 86400.0, "s", "session length");
     v.number("observe_s", c.session.observe_s, 0.0, 86400.0, "s",
@@ -127,7 +146,8 @@ void describe(V& v, Config& c) {
   v.section("logging", "the operator log", [&] {
     v.text("level", c.logging.level,
            "spdlog levels: trace|debug|info|warn|error|critical|off, optionally per logger "
-           "(\"info,laser=debug\"); SPDLOG_LEVEL and --log-level override");
+           "(\"info,laser=debug\"); SPDLOG_LEVEL and --log-level override",
+           check_log_levels);
     v.boolean("to_file", c.logging.to_file, "also write operator.log into the session folder");
   });
   v.section("frames", "device poses in the room frame (x forward from the laser, y left)", [&] {
@@ -226,12 +246,18 @@ class Reader {
     else issue(n, path(key), fmt::format("'{}' is not a boolean; allowed: true, false", s));
   }
 
-  void text(const char* key, std::string& value, const char*) {
+  void text(const char* key, std::string& value, const char*, TextCheck check = nullptr) {
     YAML::Node n = scalar(key);
     if (!n) return;
     if (n.Scalar().empty()) {
-      issue(n, path(key), "must not be empty; allowed: any non-empty text");
+      issue(n, path(key), "must not be empty");
       return;
+    }
+    if (check) {
+      if (std::string why = check(n.Scalar()); !why.empty()) {
+        issue(n, path(key), fmt::format("'{}': {}", n.Scalar(), why));
+        return;
+      }
     }
     value = n.Scalar();
   }
@@ -339,7 +365,9 @@ class Writer {
     emit(key, value, doc);
   }
   void boolean(const char* key, bool& value, const char* doc) { emit(key, value, doc); }
-  void text(const char* key, std::string& value, const char* doc) { emit(key, value, doc); }
+  void text(const char* key, std::string& value, const char* doc, TextCheck = nullptr) {
+    emit(key, value, doc);
+  }
   template <class E, std::size_t N>
   void choice(const char* key, E& value, const std::array<std::pair<std::string_view, E>, N>& table,
               const char* doc) {

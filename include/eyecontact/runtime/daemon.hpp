@@ -1,0 +1,46 @@
+#pragma once
+// The daemon's wiring: config -> session folder -> logging -> record writer -> pipeline threads
+// -> real-time requests -> the 30 Hz loop -> orderly shutdown. Everything eyecontactd does
+// after parsing its command line.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "eyecontact/core/config.hpp"
+
+namespace eyecontact {
+
+// Exit codes (documented in the README and --help).
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitUsage = 2,           // bad flag or flag value
+  kExitSoftware = 70,       // internal error
+  kExitCantCreate = 73,     // session folder or record cannot be created
+  kExitIoError = 74,        // the session ran but records were lost
+  kExitConfig = 78,         // config file invalid
+};
+
+struct DaemonOptions {
+  std::optional<std::string> config_path;  // none: the embedded default (sim or robot)
+  bool sim = false;
+  bool fast = false;
+  bool check_config = false;
+  std::optional<Condition> condition;
+  std::optional<std::string> participant;
+  std::optional<std::string> session_id;
+  std::optional<std::string> log_dir;
+  std::optional<double> duration_s;
+  std::optional<std::uint64_t> seed;
+  std::optional<Situation> situation;
+  std::string log_levels;  // --log-level
+};
+
+// Loads the config named by the options (or the embedded one) and applies the flag overrides.
+// Throws ConfigError.
+Config effective_config(const DaemonOptions& options, std::string* source_name = nullptr);
+
+// Runs one session; returns the process exit code.
+int run_daemon(const DaemonOptions& options);
+
+}  // namespace eyecontact

@@ -1,0 +1,125 @@
+#pragma once
+// The daemon's thread structure (design card): five worker threads joined to the central loop
+// by bounded lock-free hand-offs.
+//
+//   laser-capture ──scans(SPSC)──▶ particle-filter ──bodies(SPSC)──▶ srm ──situation(latest)──▶ loop
+//                                        └──────────bodies(latest)──────────────────────────▶ loop
+//   camera-capture ──heads(SPSC)──────────────────────────────────▶ srm
+//        └──────────────────────────────heads(latest)─────────────────────────────────────▶ loop
+//   loop ──ptu_commands(SPSC)──▶ ptu-driver ──ptu_state(latest)──▶ loop
+//
+// Each thread's work is a Stage: a deterministic step(now) that handles what input is available.
+// Threaded, a Worker calls step() in a loop and sleeps on the stage's doorbell when idle; in
+// lockstep simulation the loop calls step_all() once per tick in the same order on one thread.
+// Components (LaserSource, BodyTracker, HeadSource, SituationRecognizer, PanTiltUnit) are plugged
+// in by pointer; a stage without its component idles (the device is disabled, not faked).
+
+#include <array>
+#include <atomic>
+#include <memory>
+#include <string_view>
+#include <thread>
+
+#include "eyecontact/behaviour/situation_recognizer.hpp"
+#include "eyecontact/core/clock.hpp"
+#include "eyecontact/core/config.hpp"
+#include "eyecontact/core/doorbell.hpp"
+#include "eyecontact/core/latest_box.hpp"
+#include "eyecontact/core/observations.hpp"
+#include "eyecontact/core/spsc_queue.hpp"
+#include "eyecontact/devices/laser_source.hpp"
+#include "eyecontact/devices/pan_tilt.hpp"
+#include "eyecontact/tracking/body_tracker.hpp"
+#include "eyecontact/vision/head_source.hpp"
+
+namespace eyecontact {
+
+// All hand-offs, sized once from the config.
+struct Channels {
+  explicit Channels(const QueueConfig& q);
+
+  SpscQueue<LaserScan> scans;              // laser-capture -> particle-filter
+  SpscQueue<BodySet> bodies_to_srm;        // particle-filter -> srm
+  LatestBox<BodySet> bodies;               // particle-filter -> loop
+  SpscQueue<HeadObservation> heads_to_srm; // camera-capture -> srm
+  LatestBox<HeadObservation> heads;        // camera-capture -> loop
+  LatestBox<SituationEstimate> situation;  // srm -> loop
+  SpscQueue<PtuCommand> ptu_commands;      // loop -> ptu-driver
+  LatestBox<PtuState> ptu_state;           // ptu-driver -> loop
+
+  Doorbell particle_filter_bell;  // rung when a scan is queued
+  Doorbell srm_bell;              // rung when bodies or heads are queued
+  Doorbell ptu_bell;              // rung when a PTU command is queued
+  Doorbell idle_bell;             // for stages without input queues (sources); rung on stop
+};
+
+class Stage {
+ public:
+  virtual ~Stage() = default;
+  virtual std::string_view name() const = 0;
+  // Handles the input available now (a source may wait up to a short timeout for its device).
+  // Returns the number of items handled; 0 means "idle", and the worker sleeps on bell().
+  virtual std::size_t step(Nanos now) = 0;
+  virtual Doorbell& bell() = 0;
+};
+
+// Runs one Stage on its own named thread. Exceptions from a step are logged (throttled),
+// counted and survived: the worker backs off and steps again.
+class Worker {
+ public:
+  Worker(Stage& stage, const Clock& clock);
+  ~Worker();
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+  void start();
+  void request_stop();
+  void join();
+  std::uint64_t steps() const { return steps_.load(std::memory_order_relaxed); }
+  std::uint64_t items() const { return items_.load(std::memory_order_relaxed); }
+  std::uint64_t failures() const { return failures_.load(std::memory_order_relaxed); }
+
+ private:
+  void run();
+  Stage& stage_;
+  const Clock& clock_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> steps_{0}, items_{0}, failures_{0};
+};
+
+// The components a pipeline runs with; null = not configured (that thread idles).
+struct Components {
+  LaserSource* laser = nullptr;
+  BodyTracker* body_tracker = nullptr;
+  HeadSource* head = nullptr;
+  SituationRecognizer* srm = nullptr;
+  PanTiltUnit* ptu = nullptr;
+};
+
+class Pipeline {
+ public:
+  Pipeline(const QueueConfig& queues, Components components, const Clock& clock);
+  ~Pipeline();
+
+  Channels& channels() { return channels_; }
+
+  void start_threads();  // threaded mode
+  void stop_threads();   // rings every bell, joins; idempotent
+  bool threaded() const { return threaded_; }
+  // Lockstep mode: every stage once, in data-flow order, on the calling thread.
+  void step_all(Nanos now);
+
+  static constexpr std::size_t kStages = 5;
+  std::array<Stage*, kStages> stages();
+  const Worker* worker(std::size_t i) const { return workers_[i].get(); }
+
+ private:
+  Channels channels_;
+  Components components_;
+  const Clock& clock_;
+  std::array<std::unique_ptr<Stage>, kStages> stages_;
+  std::array<std::unique_ptr<Worker>, kStages> workers_;
+  bool threaded_ = false;
+};
+
+}  // namespace eyecontact

@@ -1,0 +1,26 @@
+#pragma once
+// Real-time requests for the loop thread: SCHED_FIFO and memory locking. Where the kernel or the
+// user's limits refuse them the daemon says so once and carries on (it is not an error to run on
+// a desktop kernel); what was granted goes into the log and session_start.
+
+#include <string>
+
+namespace eyecontact {
+
+struct RealtimeResult {
+  bool fifo_requested = false;
+  bool fifo_granted = false;
+  bool memlock_requested = false;
+  bool memlock_granted = false;
+  std::string fifo_error;     // why SCHED_FIFO was refused
+  std::string memlock_error;  // why mlockall was refused
+};
+
+// Applies to the calling thread (SCHED_FIFO at `priority`, 0 = do not ask) and, for memory
+// locking, to the whole process. Never throws.
+RealtimeResult request_realtime(int priority, bool lock_memory);
+
+// Names the calling thread (visible in top -H, gdb and the journal); at most 15 characters kept.
+void set_thread_name(const char* name);
+
+}  // namespace eyecontact

@@ -1,0 +1,19 @@
+#pragma once
+// SIGTERM / SIGINT end the session: the handler only stores the signal number in a lock-free
+// atomic (async-signal-safe) and raises the stop flag the loop checks before every tick. SIGPIPE
+// is ignored (a vanished socket peer is an error value, not a death).
+
+#include <atomic>
+
+namespace eyecontact {
+
+void install_stop_signals();
+// The flag raised by SIGTERM/SIGINT (and by request_stop()).
+std::atomic<bool>& stop_flag();
+// The signal that raised it, or 0.
+int stop_signal();
+void request_stop();
+// Clears the flag (tests run several sessions in one process).
+void reset_stop();
+
+}  // namespace eyecontact

@@ -1,0 +1,15 @@
+#pragma once
+// BTM: turns laser scans into tracked bodies (issue 4). Deterministic: same scans, same seed,
+// same bodies. Runs on the particle-filter thread (or inline in lockstep simulation).
+
+#include "eyecontact/core/observations.hpp"
+
+namespace eyecontact {
+
+class BodyTracker {
+ public:
+  virtual ~BodyTracker() = default;
+  virtual void update(const LaserScan& scan, BodySet& out) = 0;
+};
+
+}  // namespace eyecontact

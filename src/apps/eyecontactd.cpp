@@ -1,0 +1,112 @@
+// eyecontactd: the eye-contact daemon. Parses the command line and hands over to run_daemon().
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <string>
+
+#include "eyecontact/core/config.hpp"
+#include "eyecontact/core/logging.hpp"
+#include "eyecontact/core/version.hpp"
+#include "eyecontact/runtime/daemon.hpp"
+
+namespace {
+
+std::string identifier_check(const std::string& s) {
+  if (s.empty() || s.size() > 64) return "must be 1 to 64 characters";
+  for (char ch : s) {
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                    (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' || ch == '.';
+    if (!ok) return "allowed: letters, digits, '_', '-', '.'";
+  }
+  if (s == "." || s == "..") return "'.' and '..' are not allowed";
+  return {};
+}
+
+constexpr const char* kFooter = R"(
+Exit codes: 0 ok; 2 bad command line; 70 internal error; 73 the session folder or record
+cannot be created; 74 the session ran but records were lost; 78 invalid configuration.
+
+Examples:
+  eyecontactd --sim                                 one simulated session on the embedded config
+  eyecontactd --sim --fast --seed 7 --situation OFOV   as fast as the CPU allows
+  eyecontactd --condition M2 --participant P07      a study session on the robot
+  eyecontactd --config my.yaml --check-config       validate a config and print the result)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using eyecontact::DaemonOptions;
+  DaemonOptions o;
+  CLI::App app{
+      "eyecontactd — makes eye contact with a person proactively: tracks body (laser) and head\n"
+      "(camera), recognises the viewing situation and runs the study condition's attention\n"
+      "ladder (M1-M4). Writes one session folder per run.",
+      "eyecontactd"};
+  app.set_version_flag("--version", std::string("eyecontactd ") + std::string(eyecontact::kVersion));
+  app.footer(kFooter);
+  app.get_formatter()->column_width(34);
+
+  std::string config, condition, participant, session, log_dir, situation, log_level;
+  double duration = 0;
+  std::uint64_t seed = 0;
+  app.add_option("--config", config,
+                 "YAML config file (default: the embedded config/sim.yaml with --sim, else "
+                 "config/eyecontact.yaml)")
+      ->type_name("FILE");
+  app.add_option("--condition", condition, "study condition (method ladder)")
+      ->check(CLI::IsMember({"M1", "M2", "M3", "M4"}))
+      ->type_name("M1|M2|M3|M4");
+  app.add_option("--participant", participant, "participant id")
+      ->check(CLI::Validator(identifier_check, "ID"));
+  app.add_option("--session", session, "session id (default: UTC time-participant-condition)")
+      ->check(CLI::Validator(identifier_check, "ID"));
+  app.add_option("--log-dir", log_dir, "folder for session folders")->type_name("DIR");
+  app.add_option("--duration", duration, "session length in seconds")
+      ->check(CLI::Range(0.1, 86400.0))
+      ->type_name("SECONDS");
+  auto* sim = app.add_flag("--sim", o.sim, "run against emulated devices and a virtual participant");
+  app.add_flag("--fast", o.fast, "with --sim: lockstep on a virtual clock, as fast as possible")
+      ->needs(sim);
+  app.add_option("--seed", seed, "random seed (simulation, particle filter)")->type_name("N");
+  app.add_option("--situation", situation, "with --sim: what the virtual participant attends to")
+      ->check(CLI::IsMember({"CFOV", "NPFOV", "FPFOV", "OFOV"}))
+      ->type_name("CFOV|NPFOV|FPFOV|OFOV")
+      ->needs(sim);
+  app.add_flag("--check-config", o.check_config,
+               "validate the config, print the effective config and exit (0 ok, 78 invalid)");
+  app.add_option("--log-level", log_level,
+                 "operator log levels, e.g. debug or info,laser=debug (overrides SPDLOG_LEVEL)")
+      ->check(CLI::Validator(
+          [](const std::string& s) { return eyecontact::logging::check_levels(s); }, "LEVELS"));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::CallForVersion& v) {
+    std::cout << v.what() << "\n";
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "eyecontactd: " << e.what() << "\nTry 'eyecontactd --help' for usage.\n";
+    return eyecontact::kExitUsage;
+  }
+
+  if (!config.empty()) o.config_path = config;
+  if (!condition.empty()) o.condition = eyecontact::parse_condition(condition);
+  if (!participant.empty()) o.participant = participant;
+  if (!session.empty()) o.session_id = session;
+  if (!log_dir.empty()) o.log_dir = log_dir;
+  if (app.count("--duration")) o.duration_s = duration;
+  if (app.count("--seed")) o.seed = seed;
+  if (!situation.empty()) o.situation = eyecontact::parse_situation(situation);
+  o.log_levels = log_level;
+
+  try {
+    return eyecontact::run_daemon(o);
+  } catch (const std::exception& e) {
+    std::cerr << "eyecontactd: internal error: " << e.what() << "\n";
+    return eyecontact::kExitSoftware;
+  }
+}

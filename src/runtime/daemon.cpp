@@ -1,0 +1,321 @@
+#include "eyecontact/runtime/daemon.hpp"
+
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "eyecontact/core/clock.hpp"
+#include "eyecontact/core/embedded_configs.hpp"
+#include "eyecontact/core/logging.hpp"
+#include "eyecontact/core/record_writer.hpp"
+#include "eyecontact/core/sha256.hpp"
+#include "eyecontact/core/version.hpp"
+#include "eyecontact/runtime/pipeline.hpp"
+#include "eyecontact/runtime/realtime.hpp"
+#include "eyecontact/runtime/session.hpp"
+#include "eyecontact/runtime/signals.hpp"
+#include "eyecontact/runtime/systemd_notify.hpp"
+#include "eyecontact/runtime/tick_loop.hpp"
+
+namespace eyecontact {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+Config effective_config(const DaemonOptions& o, std::string* source_name) {
+  Config c;
+  std::string source;
+  if (o.config_path) {
+    source = *o.config_path;
+    c = load_config_file(source);
+  } else if (o.sim) {
+    source = std::string(embedded::kSimName);
+    c = parse_config(embedded::kSimYaml, source);
+  } else {
+    source = std::string(embedded::kRobotName);
+    c = parse_config(embedded::kRobotYaml, source);
+  }
+  if (o.condition) c.session.condition = *o.condition;
+  if (o.participant) c.session.participant = *o.participant;
+  if (o.log_dir) {
+    c.session.log_dir = *o.log_dir;
+  } else if (const char* logs = std::getenv("LOGS_DIRECTORY"); logs && *logs && !o.sim) {
+    // systemd's LogsDirectory= (may list several, separated by ':'; the first is ours).
+    std::string first(logs);
+    c.session.log_dir = first.substr(0, first.find(':'));
+  }
+  if (o.duration_s) c.session.duration_s = *o.duration_s;
+  if (o.seed) c.sim.seed = *o.seed;
+  if (o.situation) c.sim.situation = *o.situation;
+  if (source_name) *source_name = source;
+  return c;
+}
+
+namespace {
+
+std::string utc_stamp(Nanos wall, const char* format) {
+  const std::time_t secs = static_cast<std::time_t>(wall.count() / 1'000'000'000LL);
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, format, &tm);
+  return buf;
+}
+
+// The whole tick: lockstep stages (fast simulation), the session, the watchdog, periodic stats.
+class DaemonBody final : public TickBody {
+ public:
+  DaemonBody(Session& session, Pipeline& pipeline, TickLoop& loop, SystemdNotifier& notifier,
+             RecordWriter& records, bool lockstep)
+      : session_(session), pipeline_(pipeline), loop_(loop), notifier_(notifier),
+        records_(records), lockstep_(lockstep), last_stats_(session.origin()) {}
+
+  void read(Nanos now) override {
+    if (lockstep_) pipeline_.step_all(now);
+    session_.read(now);
+  }
+  void update(Nanos now) override { session_.update(now); }
+  void write(Nanos now) override {
+    session_.write(now);
+    notifier_.watchdog_if_due(steady_.now());
+    if (now - last_stats_ >= kStatsInterval) {
+      last_stats_ = now;
+      write_loop_stats(now);
+    }
+  }
+  bool done() const override { return session_.done(); }
+
+ private:
+  static constexpr Nanos kStatsInterval = 10s;
+
+  void write_loop_stats(Nanos now) {
+    const LoopStats& s = loop_.stats();
+    const RecordWriter::Stats rs = records_.stats();
+    Record r(session_.t(now), "loop_stats");
+    r.field("ticks", s.ticks)
+        .field("overruns", s.overruns)
+        .field("missed_ticks", s.missed_ticks)
+        .field("period_mean_ms", s.period.mean_ms(), 3)
+        .field("period_max_ms", s.period.max_ms(), 3)
+        .field("cost_mean_ms", s.cost.mean_ms(), 4)
+        .field("cost_max_ms", s.cost.max_ms(), 4)
+        .field("records_lost", rs.lost());
+    records_.submit(r);
+    logging::get("loop")->info("t={:.0f}/{:.0f} s, {} ticks, {} overruns, period {:.2f} ms (max {:.2f})",
+                               session_.t(now), to_seconds(session_.info().duration), s.ticks,
+                               s.overruns, s.period.mean_ms(), s.period.max_ms());
+  }
+
+  Session& session_;
+  Pipeline& pipeline_;
+  TickLoop& loop_;
+  SystemdNotifier& notifier_;
+  RecordWriter& records_;
+  bool lockstep_;
+  SteadyClock steady_;  // the watchdog is about real time, whatever the session clock
+  Nanos last_stats_{0};
+};
+
+void add_duration_stats(Record& r, const char* key, const DurationStats& d) {
+  r.begin_object(key)
+      .field("mean_ms", d.mean_ms(), 4)
+      .field("stddev_ms", d.stddev_ms(), 4)
+      .field("min_ms", d.min_ms(), 4)
+      .field("max_ms", d.max_ms(), 4)
+      .field("p99_ms", d.quantile_ms(0.99), 4)
+      .end_object();
+}
+
+}  // namespace
+
+int run_daemon(const DaemonOptions& o) {
+  // 1. Configuration: refuse to start on any error.
+  std::string source;
+  Config cfg;
+  try {
+    cfg = effective_config(o, &source);
+  } catch (const ConfigError& e) {
+    std::cerr << "eyecontactd: invalid configuration:\n" << e.what() << "\n";
+    return kExitConfig;
+  }
+  const std::string effective = emit_config(cfg);
+  const std::string config_sha = Sha256::hex(effective);
+  if (o.check_config) {
+    std::cout << "config OK: " << source << " (sha256 " << config_sha << ")\n" << effective;
+    return kExitOk;
+  }
+
+  // 2. The session folder: <log_dir>/<session-id>/, never reused.
+  WallClock wall;
+  const Nanos wall_start = wall.now();
+  std::string session_id = o.session_id.value_or(
+      fmt::format("{}-{}-{}", utc_stamp(wall_start, "%Y%m%dT%H%M%SZ"), cfg.session.participant,
+                  to_string(cfg.session.condition)));
+  fs::path folder = fs::path(cfg.session.log_dir) / session_id;
+  try {
+    fs::create_directories(cfg.session.log_dir);
+    if (!o.session_id) {
+      for (int n = 2; fs::exists(folder); ++n) folder = fs::path(cfg.session.log_dir) /
+                                                        fmt::format("{}-{}", session_id, n);
+      session_id = folder.filename().string();
+    }
+    if (!fs::create_directory(folder)) {
+      std::cerr << "eyecontactd: the session folder " << folder.string()
+                << " exists already; choose another --session (records are never mixed)\n";
+      return kExitCantCreate;
+    }
+  } catch (const fs::filesystem_error& e) {
+    std::cerr << "eyecontactd: cannot create the session folder " << folder.string() << ": "
+              << e.code().message() << "\n";
+    return kExitCantCreate;
+  }
+
+  // 3. Operator log, config copy.
+  logging::init({cfg.logging.level, o.log_levels,
+                 cfg.logging.to_file ? (folder / "operator.log").string() : std::string()});
+  auto log = logging::get("core");
+  {
+    std::ofstream copy(folder / "config.yaml");
+    copy << "# effective configuration of session " << session_id << "\n# from " << source
+         << " with command-line overrides applied\n"
+         << effective;
+    if (!copy) {
+      std::cerr << "eyecontactd: cannot write " << (folder / "config.yaml").string() << "\n";
+      logging::shutdown();
+      return kExitCantCreate;
+    }
+  }
+
+  // 4. Clocks and the experiment record.
+  const bool fast = o.sim && o.fast;
+  SteadyClock steady;
+  VirtualClock virtual_clock;
+  Clock& session_clock = fast ? static_cast<Clock&>(virtual_clock) : steady;
+  const Nanos origin = session_clock.now();
+  std::unique_ptr<RecordWriter> records;
+  try {
+    records = std::make_unique<RecordWriter>(
+        RecordWriter::Options{(folder / "events.jsonl").string(),
+                              static_cast<std::size_t>(cfg.record.queue_capacity),
+                              from_seconds(cfg.record.fsync_interval_s)},
+        session_clock, origin);
+  } catch (const RecordError& e) {
+    std::cerr << "eyecontactd: " << e.what() << "\n";
+    logging::shutdown();
+    return kExitCantCreate;
+  }
+  records->start();
+
+  SessionInfo info;
+  info.id = session_id;
+  info.participant = cfg.session.participant;
+  info.condition = cfg.session.condition;
+  info.sim = o.sim;
+  info.fast = fast;
+  info.seed = cfg.sim.seed;
+  if (o.sim) info.situation = cfg.sim.situation;
+  info.duration = from_seconds(cfg.session.duration_s);
+  info.observe = from_seconds(cfg.session.observe_s);
+
+  {
+    Record r(0.0, "session_start");
+    r.field("condition", to_string(info.condition))
+        .field("participant", info.participant)
+        .field("session", info.id)
+        .field("seed", info.seed)
+        .field("version", kVersion)
+        .field("config_sha256", config_sha)
+        .field("sim", info.sim);
+    if (info.situation) r.field("situation", to_string(*info.situation));
+    else r.null_field("situation");
+    r.field("fast", info.fast)
+        .field("wall_time_utc", utc_stamp(wall_start, "%Y-%m-%dT%H:%M:%SZ"))
+        .field("rate_hz", cfg.loop.rate_hz)
+        .field("duration_s", cfg.session.duration_s)
+        .field("observe_s", cfg.session.observe_s)
+        .field("config_source", source);
+    records->submit(r);
+  }
+
+  // 5. Threads. Devices and trackers plug in here as later modules land; until then each
+  //    thread runs and idles on empty input.
+  install_stop_signals();
+  Pipeline pipeline(cfg.queues, Components{}, session_clock);
+  if (!fast) pipeline.start_threads();
+  log->info("session {} ({}, {}{}), folder {}", session_id, to_string(info.condition),
+            o.sim ? "simulation" : "robot", fast ? ", fast lockstep" : "", folder.string());
+  log->info("no devices are wired into this build yet: the loop ticks over empty inputs");
+
+  // 6. Real time for the loop thread (after the workers are started: they must not inherit it).
+  const RealtimeResult rt = request_realtime(cfg.loop.realtime_priority, cfg.loop.lock_memory);
+  if (rt.fifo_requested && !rt.fifo_granted)
+    logging::get("loop")->warn("SCHED_FIFO {} refused: {}; running with normal scheduling",
+                               cfg.loop.realtime_priority, rt.fifo_error);
+  if (rt.memlock_requested && !rt.memlock_granted)
+    logging::get("loop")->warn("mlockall refused: {}; memory may be paged", rt.memlock_error);
+
+  // 7. The loop.
+  TickLoop loop(session_clock, {from_seconds(1.0 / cfg.loop.rate_hz),
+                                from_seconds(cfg.loop.overrun_warn_interval_s)});
+  Session session(info, pipeline.channels(), *records, origin);
+  SystemdNotifier notifier;
+  DaemonBody body(session, pipeline, loop, notifier, *records, fast);
+  notifier.ready();
+  int exit_code = kExitOk;
+  std::string reason = "duration";
+  try {
+    loop.run(body, stop_flag());
+    if (stop_flag().load()) reason = "signal";
+  } catch (const std::exception& e) {
+    log->critical("the loop failed: {}", e.what());
+    reason = "error";
+    exit_code = kExitSoftware;
+  }
+  notifier.stopping();
+  const Nanos end = session_clock.now();
+
+  // 8. Orderly shutdown: threads, then the closing record, then the writer.
+  pipeline.stop_threads();
+  const LoopStats& ls = loop.stats();
+  const Channels& ch = pipeline.channels();
+  {
+    const RecordWriter::Stats rs = records->stats();
+    Record r(to_seconds(end - origin), "session_end");
+    r.field("reason", reason)
+        .field("ticks", ls.ticks)
+        .field("overruns", ls.overruns)
+        .field("missed_ticks", ls.missed_ticks);
+    if (stop_signal() != 0) r.field("signal", stop_signal());
+    add_duration_stats(r, "period", ls.period);
+    add_duration_stats(r, "cost", ls.cost);
+    r.begin_object("queue_drops")
+        .field("scans", ch.scans.dropped())
+        .field("bodies", ch.bodies_to_srm.dropped())
+        .field("heads", ch.heads_to_srm.dropped())
+        .field("ptu_commands", ch.ptu_commands.dropped())
+        .end_object();
+    r.field("records_lost", rs.lost());
+    r.field("realtime", rt.fifo_granted).field("memory_locked", rt.memlock_granted);
+    records->submit(r);
+  }
+  records->stop();
+  const RecordWriter::Stats rs = records->stats();
+  std::cout << fmt::format(
+      "session {}: {:.1f} s ({}), {} ticks, {} overruns, period {:.2f} ± {:.2f} ms (max {:.2f}); "
+      "{} records written, {} lost -> {}\n",
+      session_id, to_seconds(end - origin), reason, ls.ticks, ls.overruns, ls.period.mean_ms(),
+      ls.period.stddev_ms(), ls.period.max_ms(), rs.written, rs.lost(),
+      (folder / "events.jsonl").string());
+  if (rs.lost() > 0) {
+    log->error("{} records could not be written to {}", rs.lost(), records->path());
+    if (exit_code == kExitOk) exit_code = kExitIoError;
+  }
+  log->info("session {} ended ({})", session_id, reason);
+  logging::shutdown();
+  return exit_code;
+}
+
+}  // namespace eyecontact

@@ -1,0 +1,226 @@
+#include "eyecontact/runtime/pipeline.hpp"
+
+#include <exception>
+
+#include "eyecontact/core/logging.hpp"
+#include "eyecontact/runtime/realtime.hpp"
+
+namespace eyecontact {
+
+using namespace std::chrono_literals;
+
+Channels::Channels(const QueueConfig& q)
+    : scans(static_cast<std::size_t>(q.scans)),
+      bodies_to_srm(static_cast<std::size_t>(q.bodies)),
+      heads_to_srm(static_cast<std::size_t>(q.heads)),
+      ptu_commands(static_cast<std::size_t>(q.ptu_commands)) {}
+
+namespace {
+
+// Time a source waits for its device inside one step; short, so that stop is prompt.
+constexpr auto kSourceWait = 50ms;
+
+class LaserCaptureStage final : public Stage {
+ public:
+  LaserCaptureStage(Channels& ch, LaserSource* src) : ch_(ch), src_(src) {}
+  std::string_view name() const override { return "laser-capture"; }
+  Doorbell& bell() override { return ch_.idle_bell; }
+  std::size_t step(Nanos) override {
+    if (!src_) return 0;
+    if (!src_->read(scan_, kSourceWait)) return 0;
+    ch_.scans.try_push(scan_);
+    ch_.particle_filter_bell.ring();
+    return 1;
+  }
+
+ private:
+  Channels& ch_;
+  LaserSource* src_;
+  LaserScan scan_;
+};
+
+class ParticleFilterStage final : public Stage {
+ public:
+  ParticleFilterStage(Channels& ch, BodyTracker* t) : ch_(ch), tracker_(t) {}
+  std::string_view name() const override { return "particle-filter"; }
+  Doorbell& bell() override { return ch_.particle_filter_bell; }
+  std::size_t step(Nanos) override {
+    std::size_t n = 0;
+    while (ch_.scans.try_pop(scan_)) {
+      ++n;
+      if (!tracker_) continue;  // scans without a tracker are consumed, not left to pile up
+      tracker_->update(scan_, bodies_);
+      ch_.bodies.publish(bodies_);
+      ch_.bodies_to_srm.try_push(bodies_);
+      ch_.srm_bell.ring();
+    }
+    return n;
+  }
+
+ private:
+  Channels& ch_;
+  BodyTracker* tracker_;
+  LaserScan scan_;
+  BodySet bodies_;
+};
+
+class CameraCaptureStage final : public Stage {
+ public:
+  CameraCaptureStage(Channels& ch, HeadSource* src) : ch_(ch), src_(src) {}
+  std::string_view name() const override { return "camera-capture"; }
+  Doorbell& bell() override { return ch_.idle_bell; }
+  std::size_t step(Nanos) override {
+    if (!src_) return 0;
+    if (!src_->read(head_, kSourceWait)) return 0;
+    ch_.heads.publish(head_);
+    ch_.heads_to_srm.try_push(head_);
+    ch_.srm_bell.ring();
+    return 1;
+  }
+
+ private:
+  Channels& ch_;
+  HeadSource* src_;
+  HeadObservation head_;
+};
+
+class SrmStage final : public Stage {
+ public:
+  SrmStage(Channels& ch, SituationRecognizer* srm) : ch_(ch), srm_(srm) {}
+  std::string_view name() const override { return "srm"; }
+  Doorbell& bell() override { return ch_.srm_bell; }
+  std::size_t step(Nanos now) override {
+    std::size_t n = 0;
+    while (ch_.bodies_to_srm.try_pop(bodies_)) {
+      ++n;
+      if (srm_) srm_->on_bodies(bodies_);
+    }
+    while (ch_.heads_to_srm.try_pop(head_)) {
+      ++n;
+      if (srm_) srm_->on_head(head_);
+    }
+    if (n > 0 && srm_) ch_.situation.publish(srm_->estimate(now));
+    return n;
+  }
+
+ private:
+  Channels& ch_;
+  SituationRecognizer* srm_;
+  BodySet bodies_;
+  HeadObservation head_;
+};
+
+class PtuDriverStage final : public Stage {
+ public:
+  PtuDriverStage(Channels& ch, PanTiltUnit* ptu) : ch_(ch), ptu_(ptu) {}
+  std::string_view name() const override { return "ptu-driver"; }
+  Doorbell& bell() override { return ch_.ptu_bell; }
+  std::size_t step(Nanos) override {
+    std::size_t n = 0;
+    while (ch_.ptu_commands.try_pop(cmd_)) {
+      ++n;
+      if (ptu_) ptu_->command(cmd_);
+    }
+    if (ptu_ && ptu_->poll(state_, n ? 0ms : 20ms)) {
+      ch_.ptu_state.publish(state_);
+      ++n;
+    }
+    return n;
+  }
+
+ private:
+  Channels& ch_;
+  PanTiltUnit* ptu_;
+  PtuCommand cmd_;
+  PtuState state_;
+};
+
+}  // namespace
+
+Worker::Worker(Stage& stage, const Clock& clock) : stage_(stage), clock_(clock) {}
+
+Worker::~Worker() {
+  request_stop();
+  join();
+}
+
+void Worker::start() {
+  if (thread_.joinable()) return;
+  stop_.store(false);
+  thread_ = std::thread([this] { run(); });
+}
+
+void Worker::request_stop() {
+  stop_.store(true, std::memory_order_relaxed);
+  stage_.bell().ring();
+}
+
+void Worker::join() {
+  if (thread_.joinable()) thread_.join();
+}
+
+void Worker::run() {
+  const std::string name(stage_.name());
+  set_thread_name(name.c_str());
+  auto log = logging::get("core");
+  Nanos last_complaint{std::numeric_limits<std::int64_t>::min() / 2};
+  while (!stop_.load(std::memory_order_relaxed)) {
+    std::size_t n = 0;
+    try {
+      n = stage_.step(clock_.now());
+    } catch (const std::exception& e) {
+      failures_.fetch_add(1, std::memory_order_relaxed);
+      const Nanos now = clock_.now();
+      if (now - last_complaint > 5s) {
+        log->error("{}: {} (failure {}); carrying on", name, e.what(), failures_.load());
+        last_complaint = now;
+      }
+      stage_.bell().wait(100ms);
+      continue;
+    }
+    steps_.fetch_add(1, std::memory_order_relaxed);
+    items_.fetch_add(n, std::memory_order_relaxed);
+    if (n == 0) stage_.bell().wait(100ms);
+  }
+}
+
+Pipeline::Pipeline(const QueueConfig& queues, Components components, const Clock& clock)
+    : channels_(queues), components_(components), clock_(clock) {
+  // Data-flow order: sources first, so that lockstep mode moves a scan through in one tick.
+  stages_[0] = std::make_unique<LaserCaptureStage>(channels_, components_.laser);
+  stages_[1] = std::make_unique<CameraCaptureStage>(channels_, components_.head);
+  stages_[2] = std::make_unique<ParticleFilterStage>(channels_, components_.body_tracker);
+  stages_[3] = std::make_unique<SrmStage>(channels_, components_.srm);
+  stages_[4] = std::make_unique<PtuDriverStage>(channels_, components_.ptu);
+}
+
+Pipeline::~Pipeline() { stop_threads(); }
+
+std::array<Stage*, Pipeline::kStages> Pipeline::stages() {
+  std::array<Stage*, kStages> out{};
+  for (std::size_t i = 0; i < kStages; ++i) out[i] = stages_[i].get();
+  return out;
+}
+
+void Pipeline::start_threads() {
+  if (threaded_) return;
+  for (std::size_t i = 0; i < kStages; ++i) {
+    workers_[i] = std::make_unique<Worker>(*stages_[i], clock_);
+    workers_[i]->start();
+  }
+  threaded_ = true;
+}
+
+void Pipeline::stop_threads() {
+  if (!threaded_) return;
+  for (auto& w : workers_) w->request_stop();
+  channels_.idle_bell.ring();
+  for (auto& w : workers_) w->join();
+  threaded_ = false;
+}
+
+void Pipeline::step_all(Nanos now) {
+  for (auto& s : stages_) s->step(now);
+}
+
+}  // namespace eyecontact

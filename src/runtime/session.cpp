@@ -1,0 +1,33 @@
+#include "eyecontact/runtime/session.hpp"
+
+#include "eyecontact/core/record.hpp"
+
+namespace eyecontact {
+
+Session::Session(SessionInfo info, Channels& channels, RecordSink& records, Nanos origin)
+    : info_(std::move(info)), channels_(channels), records_(records), origin_(origin) {}
+
+void Session::read(Nanos) {
+  if (channels_.bodies.take(bodies_)) world_.bodies = bodies_;
+  if (channels_.heads.take(head_)) world_.head = head_;
+  if (channels_.situation.take(situation_)) world_.situation = situation_;
+  fresh_ptu_ = channels_.ptu_state.take(ptu_);
+  if (fresh_ptu_) world_.ptu = ptu_;
+}
+
+void Session::update(Nanos now) {
+  if (now - origin_ >= info_.duration) done_ = true;
+}
+
+void Session::write(Nanos now) {
+  // Measured PTU position, as often as the driver reports it (SPEC: >= 10 Hz while moving).
+  if (fresh_ptu_ && ptu_.connected) {
+    Record r(t(now), "ptu");
+    r.field("pan_deg", rad_to_deg(ptu_.pan_rad), 3)
+        .field("tilt_deg", rad_to_deg(ptu_.tilt_rad), 3)
+        .field("moving", ptu_.moving);
+    records_.submit(r);
+  }
+}
+
+}  // namespace eyecontact

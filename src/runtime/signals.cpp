@@ -1,0 +1,38 @@
+#include "eyecontact/runtime/signals.hpp"
+
+#include <csignal>
+
+namespace eyecontact {
+namespace {
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
+              "the signal handler needs lock-free atomics");
+
+extern "C" void on_stop_signal(int sig) {
+  g_signal.store(sig, std::memory_order_relaxed);
+  g_stop.store(true, std::memory_order_relaxed);
+}
+}  // namespace
+
+void install_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: the loop's sleep returns at once with EINTR
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+  struct sigaction ign {};
+  ign.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &ign, nullptr);
+}
+
+std::atomic<bool>& stop_flag() { return g_stop; }
+int stop_signal() { return g_signal.load(std::memory_order_relaxed); }
+void request_stop() { g_stop.store(true, std::memory_order_relaxed); }
+void reset_stop() {
+  g_stop.store(false);
+  g_signal.store(0);
+}
+
+}  // namespace eyecontact
