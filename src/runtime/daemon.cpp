@@ -13,6 +13,7 @@
 #include "eyecontact/core/record_writer.hpp"
 #include "eyecontact/core/sha256.hpp"
 #include "eyecontact/core/version.hpp"
+#include "eyecontact/runtime/daemon_tick.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
 #include "eyecontact/runtime/realtime.hpp"
 #include "eyecontact/runtime/session.hpp"
@@ -64,60 +65,6 @@ std::string utc_stamp(Nanos wall, const char* format) {
   std::strftime(buf, sizeof buf, format, &tm);
   return buf;
 }
-
-// The whole tick: lockstep stages (fast simulation), the session, the watchdog, periodic stats.
-class DaemonBody final : public TickBody {
- public:
-  DaemonBody(Session& session, Pipeline& pipeline, TickLoop& loop, SystemdNotifier& notifier,
-             RecordWriter& records, bool lockstep)
-      : session_(session), pipeline_(pipeline), loop_(loop), notifier_(notifier),
-        records_(records), lockstep_(lockstep), last_stats_(session.origin()) {}
-
-  void read(Nanos now) override {
-    if (lockstep_) pipeline_.step_all(now);
-    session_.read(now);
-  }
-  void update(Nanos now) override { session_.update(now); }
-  void write(Nanos now) override {
-    session_.write(now);
-    notifier_.watchdog_if_due(steady_.now());
-    if (now - last_stats_ >= kStatsInterval) {
-      last_stats_ = now;
-      write_loop_stats(now);
-    }
-  }
-  bool done() const override { return session_.done(); }
-
- private:
-  static constexpr Nanos kStatsInterval = 10s;
-
-  void write_loop_stats(Nanos now) {
-    const LoopStats& s = loop_.stats();
-    const RecordWriter::Stats rs = records_.stats();
-    Record r(session_.t(now), "loop_stats");
-    r.field("ticks", s.ticks)
-        .field("overruns", s.overruns)
-        .field("missed_ticks", s.missed_ticks)
-        .field("period_mean_ms", s.period.mean_ms(), 3)
-        .field("period_max_ms", s.period.max_ms(), 3)
-        .field("cost_mean_ms", s.cost.mean_ms(), 4)
-        .field("cost_max_ms", s.cost.max_ms(), 4)
-        .field("records_lost", rs.lost());
-    records_.submit(r);
-    logging::get("loop")->info("t={:.0f}/{:.0f} s, {} ticks, {} overruns, period {:.2f} ms (max {:.2f})",
-                               session_.t(now), to_seconds(session_.info().duration), s.ticks,
-                               s.overruns, s.period.mean_ms(), s.period.max_ms());
-  }
-
-  Session& session_;
-  Pipeline& pipeline_;
-  TickLoop& loop_;
-  SystemdNotifier& notifier_;
-  RecordWriter& records_;
-  bool lockstep_;
-  SteadyClock steady_;  // the watchdog is about real time, whatever the session clock
-  Nanos last_stats_{0};
-};
 
 void add_duration_stats(Record& r, const char* key, const DurationStats& d) {
   r.begin_object(key)
@@ -262,7 +209,7 @@ int run_daemon(const DaemonOptions& o) {
                                 from_seconds(cfg.loop.overrun_warn_interval_s)});
   Session session(info, pipeline.channels(), *records, origin);
   SystemdNotifier notifier;
-  DaemonBody body(session, pipeline, loop, notifier, *records, fast);
+  DaemonTick body(session, pipeline, loop, notifier, *records, fast);
   notifier.ready();
   int exit_code = kExitOk;
   std::string reason = "duration";

@@ -16,7 +16,9 @@ void Session::read(Nanos) {
 }
 
 void Session::update(Nanos now) {
-  if (now - origin_ >= info_.duration) done_ = true;
+  // 1 ms of tolerance: 1/30 s is not a whole number of nanoseconds, so 600 periods of 33.333333 ms
+  // end 200 ns before 20 s; without it a fast session would run one tick too many.
+  if (now - origin_ + std::chrono::milliseconds(1) >= info_.duration) done_ = true;
 }
 
 void Session::write(Nanos now) {

@@ -39,7 +39,8 @@ double DurationStats::quantile_ms(double q) const {
   return max_ms();
 }
 
-TickLoop::TickLoop(Clock& clock, Options options) : clock_(clock), options_(options) {}
+TickLoop::TickLoop(Clock& clock, Options options)
+    : clock_(clock), options_(options), log_(logging::get("loop")) {}
 
 std::uint64_t TickLoop::run(TickBody& body, const std::atomic<bool>& stop) {
   const Nanos period = options_.period;
@@ -71,7 +72,7 @@ std::uint64_t TickLoop::run(TickBody& body, const std::atomic<bool>& stop) {
       ++stats_.overruns;
       stats_.missed_ticks += static_cast<std::uint64_t>(late);
       if (end - last_warning_ >= options_.warn_interval) {
-        logging::get("loop")->warn(
+        log_->warn(
             "overrun: tick took {:.1f} ms (period {:.1f} ms), skipped {} deadline(s); "
             "{} overruns since the last warning",
             static_cast<double>((end - start).count()) / 1e6,

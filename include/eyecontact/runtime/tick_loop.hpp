@@ -16,6 +16,9 @@
 #include <atomic>
 #include <cstdint>
 #include <limits>
+#include <memory>
+
+#include <spdlog/logger.h>
 
 #include "eyecontact/core/clock.hpp"
 
@@ -85,6 +88,7 @@ class TickLoop {
   LoopStats stats_;
   Nanos last_warning_{std::numeric_limits<std::int64_t>::min() / 2};
   std::uint64_t overruns_at_last_warning_ = 0;
+  std::shared_ptr<spdlog::logger> log_;  // looked up once: the registry takes a mutex
 };
 
 }  // namespace eyecontact

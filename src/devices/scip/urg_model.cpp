@@ -150,10 +150,11 @@ void UrgModel::emit_scan_block(Nanos scan_start) {
       pos = eol + 1;
     }
     const std::size_t data_end = pos;  // the final empty line starts here
-    if (data_end > data_begin + 1 && chance(faults_.truncate_probability)) {
-      // Lost tail: cut anywhere inside the range lines, then the block ends (LF LF).
+    if (data_end > data_begin + 2 && chance(faults_.truncate_probability)) {
+      // Lost tail: cut anywhere inside the range lines (at least the last sum goes), then the
+      // block ends (LF LF).
       const std::size_t cut =
-          data_begin + 1 + static_cast<std::size_t>(rng_() % (data_end - data_begin - 1));
+          data_begin + 1 + static_cast<std::size_t>(rng_() % (data_end - data_begin - 2));
       scratch_.resize(cut);
       if (scratch_.back() != '\n') scratch_ += '\n';
       scratch_ += '\n';

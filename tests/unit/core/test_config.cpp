@@ -133,13 +133,13 @@ TEST(Config, MissingFileIsAConfigError) {
 
 TEST(Config, EmitRoundTripsEveryKey) {
   Config c = parse_config(std::string(embedded::kRobotYaml), "robot");
-  c.session.participant = "P\"9";
+  c.session.log_dir = "my \"logs\": here";
   c.frames.camera.yaw_rad = deg_to_rad(-135);
   c.sim.seed = 123456789012345ull;
   const std::string text = emit_config(c);
   const Config back = parse_config(text, "emitted");
   EXPECT_EQ(emit_config(back), text);
-  EXPECT_EQ(back.session.participant, "P\"9");
+  EXPECT_EQ(back.session.log_dir, "my \"logs\": here");
   EXPECT_NEAR(rad_to_deg(back.frames.camera.yaw_rad), -135.0, 1e-9);
   EXPECT_EQ(back.sim.seed, 123456789012345ull);
 }

@@ -1,0 +1,13 @@
+eyecontact_test(test_runtime
+  SOURCES test_tick_loop.cpp test_session.cpp test_systemd_notify.cpp
+  DEPENDS eyecontact::runtime nlohmann_json::nlohmann_json)
+eyecontact_test(test_runtime_threaded
+  SOURCES test_pipeline.cpp
+  DEPENDS eyecontact::runtime
+  LABELS threaded)
+# Its own binary: it replaces the global operator new.
+eyecontact_test(test_no_alloc
+  SOURCES test_no_alloc.cpp
+  DEPENDS eyecontact::runtime)
+# GCC sees our operator delete free()ing what the (replaced) operator new malloc()ed.
+target_compile_options(test_no_alloc PRIVATE -Wno-mismatched-new-delete)

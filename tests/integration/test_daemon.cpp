@@ -1,0 +1,234 @@
+// Runs the real eyecontactd binary: command line, config errors, session folders, signals,
+// systemd notification, fast simulation.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "test_support/notify_socket.hpp"
+#include "test_support/process.hpp"
+#include "test_support/temp_dir.hpp"
+
+namespace eyecontact {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+using test_support::Process;
+
+const std::string kDaemon = EYECONTACTD_PATH;
+
+std::vector<nlohmann::json> read_events(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<nlohmann::json> out;
+  std::string line;
+  while (std::getline(in, line)) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+fs::path only_session(const std::string& log_dir) {
+  std::vector<fs::path> found;
+  for (const auto& e : fs::directory_iterator(log_dir)) found.push_back(e.path());
+  EXPECT_EQ(found.size(), 1u);
+  return found.empty() ? fs::path() : found[0];
+}
+
+TEST(Daemon, HelpAndVersionExitZero) {
+  Process help(kDaemon, {"--help"});
+  EXPECT_EQ(help.wait_exit(10s), 0);
+  for (const char* flag : {"--config", "--condition", "--participant", "--session", "--log-dir",
+                           "--duration", "--sim", "--fast", "--seed", "--situation",
+                           "--check-config", "--version", "--log-level", "Exit codes"}) {
+    EXPECT_NE(help.out().find(flag), std::string::npos) << flag;
+  }
+  Process version(kDaemon, {"--version"});
+  EXPECT_EQ(version.wait_exit(10s), 0);
+  EXPECT_EQ(version.out().rfind("eyecontactd ", 0), 0u);
+}
+
+TEST(Daemon, BadFlagsGetAOneLineErrorAUsageHintAndExitTwo) {
+  const std::vector<std::vector<std::string>> cases = {
+      {"--bogus"},
+      {"--condition", "M5"},
+      {"--duration", "-3"},
+      {"--duration", "abc"},
+      {"--fast"},                       // needs --sim
+      {"--situation", "OFOV"},          // needs --sim
+      {"--sim", "--situation", "SIDEWAYS"},
+      {"--participant", "../etc"},
+      {"--seed", "minus-one"},
+      {"--log-level", "loud"},
+      {"--log-level", "info,lasr=debug"},
+  };
+  for (const auto& args : cases) {
+    Process p(kDaemon, args);
+    EXPECT_EQ(p.wait_exit(10s), 2) << args[0];
+    EXPECT_NE(p.err().find("eyecontactd: "), std::string::npos) << p.err();
+    EXPECT_NE(p.err().find("Try 'eyecontactd --help'"), std::string::npos) << p.err();
+    EXPECT_TRUE(p.out().empty());
+  }
+}
+
+TEST(Daemon, ConfigErrorsRefuseToStartWithExit78AndNameFileLineKey) {
+  test_support::TempDir dir;
+  const std::string cfg = dir.path() + "/bad.yaml";
+  std::ofstream(cfg) << "session:\n  condition: M4\nloop:\n  rate_hz: 30\n  rate: 40\n";
+  Process p(kDaemon, {"--config", cfg, "--log-dir", dir.path() + "/logs"});
+  EXPECT_EQ(p.wait_exit(10s), 78);
+  EXPECT_NE(p.err().find(cfg + ":5:3: loop.rate: unknown key"), std::string::npos) << p.err();
+  EXPECT_FALSE(fs::exists(dir.path() + "/logs"));  // refused before touching anything
+
+  Process missing(kDaemon, {"--config", dir.path() + "/nope.yaml"});
+  EXPECT_EQ(missing.wait_exit(10s), 78);
+  EXPECT_NE(missing.err().find("nope.yaml"), std::string::npos);
+}
+
+TEST(Daemon, CheckConfigPrintsTheEffectiveConfig) {
+  Process p(kDaemon, {"--sim", "--check-config", "--condition", "M2", "--duration", "7"});
+  EXPECT_EQ(p.wait_exit(10s), 0) << p.err();
+  EXPECT_NE(p.out().find("config OK"), std::string::npos);
+  EXPECT_NE(p.out().find("condition: M2"), std::string::npos) << p.out();
+  EXPECT_NE(p.out().find("duration_s: 7"), std::string::npos) << p.out();
+}
+
+TEST(Daemon, FastSimulationWritesACompleteSessionFolder) {
+  test_support::TempDir dir;
+  Process p(kDaemon, {"--sim", "--fast", "--duration", "20", "--seed", "9", "--condition", "M3",
+                      "--situation", "FPFOV", "--participant", "P12", "--log-dir", dir.path()},
+            {}, dir.path());
+  ASSERT_EQ(p.wait_exit(30s), 0) << p.err();
+  const fs::path folder = only_session(dir.path());
+  EXPECT_TRUE(fs::exists(folder / "config.yaml"));
+  EXPECT_TRUE(fs::exists(folder / "operator.log"));
+  const auto events = read_events(folder / "events.jsonl");
+  ASSERT_GE(events.size(), 2u);
+  const auto& start = events.front();
+  EXPECT_EQ(start["type"], "session_start");
+  EXPECT_EQ(start["condition"], "M3");
+  EXPECT_EQ(start["participant"], "P12");
+  EXPECT_EQ(start["seed"], 9);
+  EXPECT_EQ(start["sim"], true);
+  EXPECT_EQ(start["situation"], "FPFOV");
+  EXPECT_EQ(start["config_sha256"].get<std::string>().size(), 64u);
+  EXPECT_EQ(start["session"], folder.filename().string());
+  const auto& end = events.back();
+  EXPECT_EQ(end["type"], "session_end");
+  EXPECT_EQ(end["reason"], "duration");
+  EXPECT_DOUBLE_EQ(end["t"].get<double>(), 20.0);  // virtual time: exact
+  EXPECT_EQ(end["ticks"], 601);                     // 0 … 20 s at 30 Hz
+  EXPECT_EQ(end["overruns"], 0);
+  EXPECT_EQ(end["records_lost"], 0);
+  for (const auto& e : events) {
+    EXPECT_TRUE(e.contains("t"));
+    EXPECT_TRUE(e.contains("type"));
+  }
+}
+
+TEST(Daemon, SigtermEndsTheSessionWithinOneSecondWithTheRecordClosed) {
+  test_support::TempDir dir;
+  Process p(kDaemon, {"--sim", "--duration", "60", "--log-dir", dir.path(), "--session", "s1"});
+  std::this_thread::sleep_for(700ms);
+  const auto t0 = std::chrono::steady_clock::now();
+  p.signal(SIGTERM);
+  const int code = p.wait_exit(5s);
+  const auto took = std::chrono::steady_clock::now() - t0;
+  EXPECT_EQ(code, 0) << p.err();
+  EXPECT_LT(took, 1s);
+  const auto events = read_events(fs::path(dir.path()) / "s1" / "events.jsonl");
+  ASSERT_GE(events.size(), 2u);
+  EXPECT_EQ(events.back()["type"], "session_end");
+  EXPECT_EQ(events.back()["reason"], "signal");
+  EXPECT_EQ(events.back()["signal"], SIGTERM);
+  EXPECT_GT(events.back()["ticks"].get<int>(), 5);
+}
+
+TEST(Daemon, SigintToo) {
+  test_support::TempDir dir;
+  Process p(kDaemon, {"--sim", "--duration", "60", "--log-dir", dir.path(), "--session", "s2"});
+  std::this_thread::sleep_for(500ms);
+  p.signal(SIGINT);
+  EXPECT_EQ(p.wait_exit(2s), 0);
+  const auto events = read_events(fs::path(dir.path()) / "s2" / "events.jsonl");
+  EXPECT_EQ(events.back()["reason"], "signal");
+}
+
+TEST(Daemon, SigkillLeavesOnlyCompleteRecords) {
+  test_support::TempDir dir;
+  Process p(kDaemon, {"--sim", "--duration", "60", "--log-dir", dir.path(), "--session", "k"});
+  std::this_thread::sleep_for(800ms);
+  p.signal(SIGKILL);
+  EXPECT_EQ(p.wait_exit(5s), 128 + SIGKILL);
+  std::ifstream in(fs::path(dir.path()) / "k" / "events.jsonl");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');  // every record is one write(): no torn last line
+  const auto events = read_events(fs::path(dir.path()) / "k" / "events.jsonl");
+  EXPECT_EQ(events.front()["type"], "session_start");
+}
+
+TEST(Daemon, ReusedSessionIdIsRefusedAndUnwritableLogDirIsAClearError) {
+  test_support::TempDir dir;
+  {
+    Process p(kDaemon, {"--sim", "--fast", "--duration", "1", "--log-dir", dir.path(),
+                        "--session", "same"});
+    EXPECT_EQ(p.wait_exit(20s), 0);
+  }
+  Process again(kDaemon, {"--sim", "--fast", "--duration", "1", "--log-dir", dir.path(),
+                          "--session", "same"});
+  EXPECT_EQ(again.wait_exit(20s), 73);
+  EXPECT_NE(again.err().find("exists already"), std::string::npos) << again.err();
+
+  const std::string file = dir.path() + "/a-file";
+  std::ofstream(file) << "x";
+  Process blocked(kDaemon, {"--sim", "--fast", "--duration", "1", "--log-dir", file + "/logs"});
+  EXPECT_EQ(blocked.wait_exit(20s), 73);
+  EXPECT_NE(blocked.err().find("cannot create the session folder"), std::string::npos)
+      << blocked.err();
+}
+
+TEST(Daemon, TellsSystemdWhenReadyAndFeedsTheWatchdogFromTheLoop) {
+  test_support::TempDir dir;
+  test_support::NotifySocket sock;
+  Process p(kDaemon, {"--sim", "--duration", "1.5", "--log-dir", dir.path()},
+            {{"NOTIFY_SOCKET", sock.path()}, {"WATCHDOG_USEC", "400000"}, {"WATCHDOG_PID", ""}});
+  EXPECT_TRUE(sock.wait_for("READY=1", 5s));
+  EXPECT_TRUE(sock.wait_for("WATCHDOG=1", 2s));
+  const auto rest = sock.read_all(1500ms);
+  int pings = 0;
+  for (const auto& m : rest) pings += m == "WATCHDOG=1";
+  EXPECT_GE(pings, 2);  // every ~200 ms while the loop runs
+  EXPECT_EQ(rest.empty() ? "" : rest.back(), "STOPPING=1");
+  EXPECT_EQ(p.wait_exit(5s), 0);
+}
+
+TEST(Daemon, FastSimulationIsDeterministicForASeed) {
+  // Same seed, same flags: the same records apart from ids and wall time.
+  auto run = [](const std::string& dir) {
+    // Same relative --log-dir from different folders: the effective config (and its sha) match.
+    Process p(kDaemon, {"--sim", "--fast", "--duration", "15", "--seed", "4", "--log-dir", "logs",
+                        "--session", "d"}, {}, dir);
+    EXPECT_EQ(p.wait_exit(30s), 0);
+    auto ev = read_events(fs::path(dir) / "logs" / "d" / "events.jsonl");
+    for (auto& e : ev) {
+      e.erase("wall_time_utc");
+      e.erase("period");  // the loop's real measured spread is not simulation output
+      e.erase("cost");
+      e.erase("cost_mean_ms");
+      e.erase("cost_max_ms");
+      e.erase("realtime");
+      e.erase("memory_locked");
+    }
+    return ev;
+  };
+  test_support::TempDir a, b;
+  EXPECT_EQ(run(a.path()), run(b.path()));
+}
+
+}  // namespace
+}  // namespace eyecontact

@@ -1,0 +1,85 @@
+// The 30 Hz tick must not touch the heap (brief: "no heap allocation and no blocking in the
+// tick"). This binary replaces the global operator new to count allocations made by the test
+// thread while counting is armed, then runs thousands of daemon ticks in lockstep.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "eyecontact/core/logging.hpp"
+#include "eyecontact/core/record_writer.hpp"
+#include "eyecontact/runtime/daemon_tick.hpp"
+#include "eyecontact/runtime/pipeline.hpp"
+#include "eyecontact/runtime/session.hpp"
+#include "eyecontact/runtime/systemd_notify.hpp"
+#include "eyecontact/runtime/tick_loop.hpp"
+
+namespace {
+thread_local bool t_counting = false;
+std::atomic<std::uint64_t> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace eyecontact {
+namespace {
+
+using namespace std::chrono_literals;
+
+// Arms the counter for the ticks after the first (start-up may allocate: queues, loggers).
+class CountingTick final : public TickBody {
+ public:
+  explicit CountingTick(TickBody& inner) : inner_(inner) {}
+  void read(Nanos now) override {
+    t_counting = ticks_ > 0;
+    inner_.read(now);
+  }
+  void update(Nanos now) override { inner_.update(now); }
+  void write(Nanos now) override {
+    inner_.write(now);
+    t_counting = false;
+    ++ticks_;
+  }
+  bool done() const override { return inner_.done(); }
+
+ private:
+  TickBody& inner_;
+  std::uint64_t ticks_ = 0;
+};
+
+TEST(NoAlloc, TheDaemonTickNeverAllocates) {
+  logging::init({"info", "", ""});
+  VirtualClock clock;
+  RecordWriter records({"/dev/null", 4096, 1s}, clock, clock.now());
+  records.start();
+  Pipeline pipeline(QueueConfig{}, Components{}, clock);
+  SessionInfo info;
+  info.duration = 300s;  // 9000 ticks, 30 loop_stats records and progress lines
+  Session session(info, pipeline.channels(), records, clock.now());
+  TickLoop loop(clock, {from_seconds(1.0 / 30), 5s});
+  SystemdNotifier notifier;
+  DaemonTick tick(session, pipeline, loop, notifier, records, /*lockstep=*/true);
+  CountingTick counting(tick);
+  std::atomic<bool> stop{false};
+  g_allocations = 0;
+  const auto ticks = loop.run(counting, stop);
+  records.stop();
+  EXPECT_GE(ticks, 9000u);
+  EXPECT_EQ(g_allocations.load(), 0u);
+  EXPECT_GE(records.stats().written, 29u);  // loop_stats at t = 10, 20 … 290 s were made
+  logging::shutdown();
+}
+
+}  // namespace
+}  // namespace eyecontact

@@ -1,0 +1,170 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include "eyecontact/core/clock.hpp"
+#include "eyecontact/runtime/pipeline.hpp"
+
+namespace eyecontact {
+namespace {
+
+using namespace std::chrono_literals;
+
+// Test components: a laser that produces numbered scans, a tracker that reports one body at
+// x = scan number, an SRM that counts what it saw, a PTU that echoes commands as state.
+class CountingLaser final : public LaserSource {
+ public:
+  explicit CountingLaser(std::uint32_t limit) : limit_(limit) {}
+  bool read(LaserScan& out, std::chrono::milliseconds) override {
+    if (seq_ >= limit_) return false;
+    out.seq = ++seq_;
+    out.count = 1;
+    return true;
+  }
+  std::atomic<std::uint32_t> seq_{0};
+
+ private:
+  std::uint32_t limit_;
+};
+
+class EchoTracker final : public BodyTracker {
+ public:
+  void update(const LaserScan& scan, BodySet& out) override {
+    out.count = 1;
+    out.bodies[0].id = 1;
+    out.bodies[0].pose.x_m = scan.seq;
+  }
+};
+
+class CountingSrm final : public SituationRecognizer {
+ public:
+  void on_bodies(const BodySet& b) override { last_x = b.bodies[0].pose.x_m; ++bodies; }
+  void on_head(const HeadObservation&) override { ++heads; }
+  SituationEstimate estimate(Nanos now) override {
+    SituationEstimate e;
+    e.stamp = now;
+    e.alpha_rad = last_x;
+    return e;
+  }
+  double last_x = 0;
+  int bodies = 0, heads = 0;
+};
+
+class EchoPtu final : public PanTiltUnit {
+ public:
+  void command(const PtuCommand& c) override { last_ = c; fresh_ = true; }
+  bool poll(PtuState& out, std::chrono::milliseconds timeout) override {
+    if (!fresh_) {
+      std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(2)));
+      return false;
+    }
+    fresh_ = false;
+    out.connected = true;
+    out.pan_rad = last_.pan_rad;
+    out.last_seq = last_.seq;
+    return true;
+  }
+
+ private:
+  PtuCommand last_;
+  bool fresh_ = false;
+};
+
+class ThrowingLaser final : public LaserSource {
+ public:
+  bool read(LaserScan&, std::chrono::milliseconds) override {
+    ++calls;
+    throw std::runtime_error("cable pulled");
+  }
+  std::atomic<int> calls{0};
+};
+
+TEST(Pipeline, ThreadsCarryDataFromLaserToLoopAndStopCleanly) {
+  SteadyClock clock;
+  CountingLaser laser(200);
+  EchoTracker tracker;
+  CountingSrm srm;
+  EchoPtu ptu;
+  QueueConfig q;
+  q.scans = 256;  // large enough that no scan is dropped in this test
+  q.bodies = 256;
+  Pipeline p(q, Components{&laser, &tracker, nullptr, &srm, &ptu}, clock);
+  p.start_threads();
+  EXPECT_TRUE(p.threaded());
+
+  Channels& ch = p.channels();
+  PtuCommand cmd;
+  cmd.kind = PtuCommand::Kind::kMoveTo;
+  cmd.seq = 7;
+  cmd.pan_rad = 0.5;
+  ASSERT_TRUE(ch.ptu_commands.try_push(cmd));
+  ch.ptu_bell.ring();
+
+  BodySet bodies;
+  SituationEstimate sit;
+  PtuState state;
+  double last_body_x = 0, last_alpha = 0;
+  bool got_state = false;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < deadline &&
+         (last_body_x < 200 || last_alpha < 200 || !got_state)) {
+    if (ch.bodies.take(bodies)) last_body_x = bodies.bodies[0].pose.x_m;
+    if (ch.situation.take(sit)) last_alpha = sit.alpha_rad;
+    if (ch.ptu_state.take(state)) got_state = true;
+    std::this_thread::sleep_for(1ms);
+  }
+  p.stop_threads();
+  EXPECT_FALSE(p.threaded());
+  EXPECT_EQ(last_body_x, 200.0);
+  EXPECT_EQ(last_alpha, 200.0);
+  ASSERT_TRUE(got_state);
+  EXPECT_EQ(state.last_seq, 7u);
+  EXPECT_DOUBLE_EQ(state.pan_rad, 0.5);
+  EXPECT_EQ(srm.bodies, 200);
+  EXPECT_EQ(ch.scans.dropped(), 0u);
+  EXPECT_EQ(p.worker(0)->items(), 200u);  // laser-capture handled every scan
+}
+
+TEST(Pipeline, StopIsPromptEvenWhenEveryThreadIsIdle) {
+  SteadyClock clock;
+  Pipeline p(QueueConfig{}, Components{}, clock);
+  p.start_threads();
+  std::this_thread::sleep_for(20ms);
+  const auto t0 = std::chrono::steady_clock::now();
+  p.stop_threads();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 500ms);
+}
+
+TEST(Pipeline, AFailingDeviceIsCountedAndSurvived) {
+  SteadyClock clock;
+  ThrowingLaser laser;
+  Pipeline p(QueueConfig{}, Components{&laser, nullptr, nullptr, nullptr, nullptr}, clock);
+  p.start_threads();
+  for (int i = 0; i < 200 && p.worker(0)->failures() < 2; ++i) std::this_thread::sleep_for(5ms);
+  p.stop_threads();
+  EXPECT_GE(p.worker(0)->failures(), 2u);  // it kept trying after the first failure
+  EXPECT_GE(laser.calls.load(), 2);
+}
+
+TEST(Pipeline, LockstepMovesAScanThroughEveryStageInOneStep) {
+  VirtualClock clock;
+  CountingLaser laser(3);
+  EchoTracker tracker;
+  CountingSrm srm;
+  Pipeline p(QueueConfig{}, Components{&laser, &tracker, nullptr, &srm, nullptr}, clock);
+  Channels& ch = p.channels();
+  SituationEstimate sit;
+  for (int i = 1; i <= 3; ++i) {
+    p.step_all(clock.now());
+    ASSERT_TRUE(ch.situation.take(sit));
+    EXPECT_EQ(sit.alpha_rad, i);  // scan i reached the SRM in the same step
+  }
+  p.step_all(clock.now());
+  EXPECT_FALSE(ch.situation.take(sit));  // the laser has no more scans
+}
+
+}  // namespace
+}  // namespace eyecontact
