@@ -42,7 +42,7 @@ bool RecordWriter::submit(Record& record) {
   }
   record.line();  // close the line here, so the writer only copies bytes
   Slot slot{record};
-  if (!queue_.bounded_push(slot)) {
+  if (!queue_.try_push(slot)) {
     lost_queue_full_.fetch_add(1, std::memory_order_relaxed);
     doorbell_.ring();
     return false;
@@ -111,7 +111,7 @@ void RecordWriter::run() {
     bool progress = false;
     while (true) {
       if (!pending) {
-        if (!queue_.pop(slot)) break;
+        if (!queue_.try_pop(slot)) break;
         pending = true;
       }
       if (!write_line(slot.record.line())) break;
@@ -121,7 +121,7 @@ void RecordWriter::run() {
     }
     if (!pending) announce_losses();
     sync_if_due(options_.fsync_interval.count() == 0);
-    if (stopping && !pending && queue_.empty()) break;
+    if (stopping && !pending && !progress) break;  // nothing left: the last pass found none
     if (pending) {
       // The disk refused: wait and retry the same record (real time, even under a virtual
       // session clock — this is I/O, not simulation).
@@ -132,7 +132,7 @@ void RecordWriter::run() {
   }
   // Whatever is still queued could not be written before the deadline: count it.
   std::uint64_t unwritten = pending ? 1 : 0;
-  while (queue_.pop(slot)) ++unwritten;
+  while (queue_.try_pop(slot)) ++unwritten;
   if (unwritten > 0) lost_unwritten_.fetch_add(unwritten);
   sync_if_due(true);
 }

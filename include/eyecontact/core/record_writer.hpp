@@ -10,7 +10,6 @@
 // writer can write again; a failing write is retried (the record is kept) until stop().
 
 #include <atomic>
-#include <boost/lockfree/queue.hpp>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -19,6 +18,7 @@
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/doorbell.hpp"
+#include "eyecontact/core/mpsc_queue.hpp"
 #include "eyecontact/core/record.hpp"
 #include "eyecontact/core/record_sink.hpp"
 
@@ -48,8 +48,8 @@ class RecordWriter final : public RecordSink {
     std::uint64_t lost() const { return lost_queue_full + lost_too_long + lost_unwritten; }
   };
 
-  // Opens (creates) the file for appending. Throws RecordError naming the path and the reason
-  // when it cannot. `session_clock` stamps record_loss records; `origin` is the session start.
+  // Opens (creates) the file for appending; throws RecordError naming the path and the reason
+  // when it cannot. The queue holds queue_capacity records, rounded up to a power of two. `session_clock` stamps record_loss records; `origin` is the session start.
   RecordWriter(Options options, const Clock& session_clock, Nanos origin);
   ~RecordWriter();
   RecordWriter(const RecordWriter&) = delete;
@@ -78,7 +78,7 @@ class RecordWriter final : public RecordSink {
   const Clock& clock_;
   Nanos origin_;
   int fd_ = -1;
-  boost::lockfree::queue<Slot, boost::lockfree::fixed_sized<true>> queue_;
+  MpscQueue<Slot> queue_;
   Doorbell doorbell_;
   std::thread thread_;
   std::atomic<bool> stopping_{false};

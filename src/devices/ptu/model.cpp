@@ -107,6 +107,7 @@ void PtuModel::advance(Nanos now) {
     }
     if (next > now) break;
     now_ = std::max(now_, next);
+    bool progressed = false;
 
     for (const Axis a : {Axis::kPan, Axis::kTilt}) {
       AxisState& ax = axis(a);
@@ -115,21 +116,30 @@ void PtuModel::advance(Nanos now) {
         // no line end (B3, B9). Position is now out of synchrony until the next reset (B7).
         ax.motion.stop_at(ax.hit_pos, now_);
         ax.hit_time.reset();
+        progressed = true;
         emit(a == Axis::kPan ? "!P" : "!T");
       }
     }
     if (awaiting_ && !pan_.motion.moving_at(now_) && !tilt_.motion.moving_at(now_)) {
       awaiting_ = false;
+      progressed = true;
       reply_ok();  // B6: `A` answers `*` only when motion has ended
     }
-    if (homing_ && homing_end_ <= now_) finish_homing();
+    if (homing_ && homing_end_ <= now_) {
+      finish_homing();
+      progressed = true;
+    }
     if (faults_.unsolicited_after && !unsolicited_sent_ &&
         power_on_ + *faults_.unsolicited_after <= now_) {
       unsolicited_sent_ = true;
+      progressed = true;
       emit(faults_.unsolicited_line);
       emit(kLineEnd);
     }
     pump();  // input held behind `A` or the reset runs at the instant it is released
+    // Every event clears itself; should one ever not, stop rather than spin (a hung emulator
+    // is worse than a late reply).
+    if (!progressed) break;
   }
   now_ = now;
 }

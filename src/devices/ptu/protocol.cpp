@@ -3,6 +3,8 @@
 #include <array>
 #include <cstddef>
 
+#include "text_util.hpp"
+
 namespace eyecontact::ptu {
 namespace {
 
@@ -75,12 +77,10 @@ constexpr bool table_in_enum_order() {
 static_assert(table_in_enum_order(), "kOpTable must list the ops in enum order");
 static_assert(kOpTable.size() == static_cast<std::size_t>(Op::kHostBaud) + 1);
 
-constexpr char to_upper(char c) { return (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c; }
-
 bool equals_upper(std::string_view upper, std::string_view any_case) {
   if (upper.size() != any_case.size()) return false;
   for (std::size_t i = 0; i < upper.size(); ++i) {
-    if (upper[i] != to_upper(any_case[i])) return false;
+    if (upper[i] != detail::to_upper(any_case[i])) return false;
   }
   return true;
 }

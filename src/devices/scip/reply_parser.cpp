@@ -279,6 +279,12 @@ DecodeError decode_scan(const Reply& reply, LaserScan& out, ScanInfo* info) noex
   return DecodeError::kNone;
 }
 
+std::optional<int> remaining_scans(std::string_view echo) {
+  const std::optional<ScanEcho> e = parse_scan_echo(echo);
+  if (!e || !is_streaming_command(e->command)) return std::nullopt;
+  return e->params.count;
+}
+
 std::optional<std::string_view> find_field(const Reply& reply, std::string_view label) {
   for (std::size_t i = 0; i < reply.line_count(); ++i) {
     std::string_view s = reply.line(i).payload;

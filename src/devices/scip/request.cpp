@@ -248,7 +248,8 @@ ParsedRequest parse_request(std::string_view line) {
     case Command::kMS:
     case Command::kGD:
     case Command::kGS:
-      p.status = parse_scan_fields(fields, is_streaming_command(c), kUrg04lxMaxStep, p.request.scan);
+      p.status =
+          parse_scan_fields(fields, is_streaming_command(c), kUrg04lxMaxStep, p.request.scan);
       break;
     case Command::kTM:
       p.status = parse_code_field(fields, 1, p.request.code, [](int v) {

@@ -140,8 +140,9 @@ void UrgModel::emit_scan_block(Nanos scan_start) {
     while (pos < scratch_.size() && scratch_[pos] != '\n') {
       const std::size_t eol = scratch_.find('\n', pos);
       ++data_lines_seen_;
-      const bool nth = faults_.bad_data_sum_every_nth > 0 &&
-                       data_lines_seen_ % static_cast<std::uint64_t>(faults_.bad_data_sum_every_nth) == 0;
+      const bool nth =
+          faults_.bad_data_sum_every_nth > 0 &&
+          data_lines_seen_ % static_cast<std::uint64_t>(faults_.bad_data_sum_every_nth) == 0;
       if (nth || chance(faults_.bad_data_sum_probability)) {
         char& s = scratch_[eol - 1];
         s = static_cast<char>(((s - 0x30 + 1) & 0x3F) + 0x30);  // any other valid sum char
@@ -202,7 +203,8 @@ void UrgModel::handle_scip2(std::string_view line, const ParsedRequest& p, Nanos
     emit(scratch_);
     return;
   }
-  const int hw = is_hardware_code(faults_.hardware_error_status) ? faults_.hardware_error_status : 0;
+  const int hw =
+      is_hardware_code(faults_.hardware_error_status) ? faults_.hardware_error_status : 0;
   Status st = kStatusOk;
   switch (r.command) {
     case Command::kMD:

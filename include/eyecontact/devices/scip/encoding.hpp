@@ -2,6 +2,7 @@
 // SCIP 2.0 character-level primitives: the line sum (PROTOCOLS.md A2) and the 2/3/4-character
 // "6 bits + 0x30" encodings (A4). Pure, allocation-free, constexpr where it matters.
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -11,6 +12,8 @@ namespace eyecontact::scip {
 // Every encoded character carries 6 bits offset by 0x30, so it lies in '0'..'o' (A4).
 inline constexpr char kEncodingOffset = 0x30;
 inline constexpr std::uint32_t kSixBitMask = 0x3F;
+// Scan data is cut into lines of at most 64 payload characters, each with its own sum (A7).
+inline constexpr std::size_t kDataLineChars = 64;
 
 // The sum character of a line: add the byte values of the covered characters, keep the low 6
 // bits, add 0x30 (A2). Which characters are covered depends on the line kind (see A2's table):

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "eyecontact/devices/scip/encoding.hpp"
 #include "eyecontact/devices/scip/request.hpp"
 #include "eyecontact/devices/scip/status.hpp"
 
@@ -31,7 +32,7 @@ class DataLineWriter {
   void put(char c) {
     out_.push_back(c);
     sum_ += static_cast<unsigned char>(c);
-    if (++len_ == 64) close_line();
+    if (++len_ == kDataLineChars) close_line();
   }
   void put(std::string_view s) {
     for (char c : s) put(c);
@@ -42,14 +43,15 @@ class DataLineWriter {
 
  private:
   void close_line() {
-    out_.push_back(static_cast<char>((sum_ & 0x3Fu) + 0x30u));
+    out_.push_back(
+        static_cast<char>((sum_ & kSixBitMask) + static_cast<std::uint32_t>(kEncodingOffset)));
     out_.push_back('\n');
     sum_ = 0;
     len_ = 0;
   }
   std::string& out_;
   std::uint32_t sum_ = 0;
-  int len_ = 0;
+  std::size_t len_ = 0;
 };
 
 // The echo of an MD/MS per-scan block: the request echo with the count digits (the last two

@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "eyecontact/core/observations.hpp"
+#include "eyecontact/devices/scip/encoding.hpp"
 #include "eyecontact/devices/scip/request.hpp"
 #include "eyecontact/devices/scip/status.hpp"
 
@@ -26,7 +27,6 @@ inline constexpr std::size_t kMaxReplyLineBytes = 128;
 // A full 769-step MD block: echo + status + timestamp + 37 data lines ≈ 2.4 kB (A7).
 inline constexpr std::size_t kMaxReplyBytes = 4096;
 inline constexpr std::size_t kMaxReplyLines = 48;  // data lines after the status line
-inline constexpr std::size_t kDataLineChars = 64;  // payload chars per data line (A7)
 
 // One data line of a reply: the payload without its sum character.
 struct ReplyLine {
@@ -145,8 +145,12 @@ struct ScanInfo {
 // sensor_ms, first_step = start, and one range per STEP: with cluster > 1 each value is repeated
 // for the steps it covers, so ranges_mm keeps LaserScan's "one range per step" meaning and
 // count = end − start + 1. Data lines are treated as one joined string: values straddle the
-// 64-char line boundaries (A7). No allocation. On error `out` is unspecified.
+// 64-char line boundaries (A7). stamp and seq are left to the caller (the driver maps the sensor
+// clock to the host). No allocation. On error `out` is unspecified.
 DecodeError decode_scan(const Reply& reply, LaserScan& out, ScanInfo* info = nullptr) noexcept;
+
+// The remaining-scans field of an MD/MS block echo (A7: nn−1 … 00; 00 for unlimited streams).
+std::optional<int> remaining_scans(std::string_view echo);
 
 // The "LABEL:value" lines of VV/PP/II (A6): the text between "LABEL:" and the final ';'.
 std::optional<std::string_view> find_field(const Reply& reply, std::string_view label);

@@ -25,7 +25,8 @@ inline constexpr int kUrg04lxScanRpm = 600;  // SCAN (A6): 10 scans/s
 inline constexpr Nanos kUrg04lxScanPeriod = std::chrono::milliseconds(60'000 / kUrg04lxScanRpm);
 // The sensor timer is 24 bits of milliseconds and wraps every 2^24 ms ≈ 4.66 h (A7).
 inline constexpr std::uint32_t kUrg04lxTimerMask = 0xFF'FFFF;
-inline constexpr std::uint32_t kUrg04lxDefaultBitRate = 19200;  // factory default, also after RS (A1)
+// Factory default bit rate, also after RS (A1).
+inline constexpr std::uint32_t kUrg04lxDefaultBitRate = 19200;
 
 // Angle of a step in the sensor frame: 0 straight ahead (AFRT), counter-clockwise positive
 // seen from above (A8: angle(step) = (step − 384)·2π/1024).

@@ -60,7 +60,9 @@ TEST(PtuMotion, AccelerationIsBoundedAlongTheWay) {
     const double v = m.velocity_at(t);
     // Jumps only at the start/stop speed, otherwise |dv| <= a·dt.
     const bool base_jump = std::abs(std::abs(prev_v) - 1000.0) < 3.0 || std::abs(prev_v) < 1e-9;
-    if (!base_jump) EXPECT_LE(std::abs(v - prev_v), 2000.0 * 1e-3 + 1e-6) << secs(t);
+    if (!base_jump) {
+      EXPECT_LE(std::abs(v - prev_v), 2000.0 * 1e-3 + 1e-6) << secs(t);
+    }
     prev_v = v;
   }
   EXPECT_DOUBLE_EQ(m.position_at(m.end_time()), -2000.0);

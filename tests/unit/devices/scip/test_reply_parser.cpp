@@ -144,6 +144,8 @@ TEST(ScipReplyParser, A9SessionDecodes) {
   EXPECT_EQ(scans[1].ranges_mm[1], 1234);
   EXPECT_EQ(scans[1].ranges_mm[2], 5432);
   EXPECT_EQ(infos[1].echo.params.count, 0);  // remaining scans
+  EXPECT_EQ(remaining_scans("MD0044072501005;x"), 5);
+  EXPECT_EQ(remaining_scans("GD0044072501"), std::nullopt);
   EXPECT_EQ(infos[1].value_count, 3);
   EXPECT_EQ(p.stats().replies, 2u);
   EXPECT_EQ(p.stats().errors(), 0u);
@@ -205,7 +207,8 @@ TEST(ScipReplyParser, PpSumFailureIsAnError) {
   pp.replace(pp.find("DMIN:20;4"), 9, "DMIN:20;5");
   ReplyParser p;
   bool decoded = true;
-  p.feed_all(std::span<const char>(pp), [&](const Reply& r) { decoded = decode_pp(r).has_value(); });
+  p.feed_all(std::span<const char>(pp),
+             [&](const Reply& r) { decoded = decode_pp(r).has_value(); });
   EXPECT_EQ(p.stats().bad_sum, 1u);
   EXPECT_FALSE(decoded);
 }
@@ -238,7 +241,8 @@ TEST(ScipReplyParser, ByteByByteAndRandomChunksEqualWhole) {
   ReplyParser bytewise;
   std::vector<Seen> got;
   for (char c : stream) {
-    bytewise.feed_all(std::span<const char>(&c, 1), [&](const Reply& r) { got.push_back(copy(r)); });
+    bytewise.feed_all(std::span<const char>(&c, 1),
+                      [&](const Reply& r) { got.push_back(copy(r)); });
   }
   EXPECT_EQ(got, expected);
   EXPECT_EQ(bytewise.stats().garbage_lines, whole.stats().garbage_lines);
@@ -403,7 +407,8 @@ TEST(ScipScanRoundTrip, RandomScans) {
     LaserScan scan;
     ScanInfo info;
     DecodeError e = DecodeError::kBadEcho;
-    p.feed_all(std::span<const char>(bytes), [&](const Reply& r) { e = decode_scan(r, scan, &info); });
+    p.feed_all(std::span<const char>(bytes),
+               [&](const Reply& r) { e = decode_scan(r, scan, &info); });
     ASSERT_EQ(e, DecodeError::kNone) << echo << ": " << to_string(e);
     EXPECT_EQ(scan.sensor_ms, ts);
     EXPECT_EQ(scan.first_step, prm.start);
@@ -412,7 +417,8 @@ TEST(ScipScanRoundTrip, RandomScans) {
     EXPECT_EQ(info.echo.tag, "r" + std::to_string(round));
     const int cl = prm.cluster == 0 ? 1 : prm.cluster;
     for (int i = 0; i < scan.count; ++i) {
-      ASSERT_EQ(scan.ranges_mm[static_cast<std::size_t>(i)], values[static_cast<std::size_t>(i / cl)])
+      ASSERT_EQ(scan.ranges_mm[static_cast<std::size_t>(i)],
+                values[static_cast<std::size_t>(i / cl)])
           << echo << " step " << i;
     }
   }
@@ -439,7 +445,8 @@ TEST(ScipReplyParser, RandomBytesNeverBreakInvariants) {
   std::uint64_t delivered = 0;
   for (int i = 0; i < 2000; ++i) {
     std::string s(static_cast<std::size_t>(rng() % 300), ' ');
-    for (char& c : s) c = rng() % 8 == 0 ? static_cast<char>(rng()) : alphabet[rng() % alphabet.size()];
+    for (char& c : s)
+      c = rng() % 8 == 0 ? static_cast<char>(rng()) : alphabet[rng() % alphabet.size()];
     p.feed_all(std::span<const char>(s), [&](const Reply& r) {
       ++delivered;
       EXPECT_GE(r.echo().size(), 2u);

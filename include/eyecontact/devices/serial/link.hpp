@@ -1,0 +1,55 @@
+#pragma once
+// Link: the byte transport under a device driver — a serial port (a real RS-232/USB line or a
+// pseudo-terminal in tests and simulation) or a TCP socket (Ethernet Hokuyo models). The codecs
+// never see a Link; drivers move bytes between the two. Blocking calls with timeouts, for driver
+// threads only. A Link reports trouble as values (ReadStatus, error text), never by throwing, so
+// that a pulled cable is "normal weather" a driver reconnects from.
+
+#include <chrono>
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace eyecontact::serial {
+
+enum class ReadStatus {
+  kData,     // n > 0 bytes were read
+  kTimeout,  // nothing within the timeout; the link is fine
+  kClosed,   // end of file / hang-up: the device went away (unplugged, emulator closed)
+  kError,    // an I/O error (EIO, ENXIO …): see error()
+};
+
+struct ReadResult {
+  ReadStatus status = ReadStatus::kTimeout;
+  std::size_t n = 0;
+};
+
+class Link {
+ public:
+  virtual ~Link() = default;
+  // Opens (or reopens) the link. False with error() set when the device is not there.
+  virtual bool open() = 0;
+  virtual void close() = 0;
+  virtual bool is_open() const = 0;
+  // Waits up to `timeout` for bytes.
+  virtual ReadResult read(std::span<char> buffer, std::chrono::milliseconds timeout) = 0;
+  // Writes every byte (or fails: false with error() set, and the link should be reopened).
+  virtual bool write(std::string_view bytes, std::chrono::milliseconds timeout) = 0;
+  // Discards whatever input is buffered (start-up resync).
+  virtual void drain_input() = 0;
+  // Changes the bit rate of an open serial link (no-op for TCP). False if refused.
+  virtual bool set_baud(unsigned baud) = 0;
+  virtual const std::string& error() const = 0;
+  // "serial /dev/ttyACM0 @115200" or "tcp 192.168.0.10:10940", for logs.
+  virtual std::string describe() const = 0;
+};
+
+// A serial port (termios device or pty slave) driven through Boost.Asio: 8N1, raw, no flow
+// control. Asio stays inside src/devices/serial/ (its headers are slow to compile).
+std::unique_ptr<Link> make_serial_link(std::string path, unsigned baud);
+// A TCP connection to host:port (SCIP over Ethernet).
+std::unique_ptr<Link> make_tcp_link(std::string host, unsigned short port);
+
+}  // namespace eyecontact::serial

@@ -1,0 +1,55 @@
+// eyecontact: the operator's tool — device bring-up (probe), emulators (emulate) and, as modules
+// land, offline tracking, head-pose input and the study runner. Subcommands live in
+// src/apps/commands/, one file each.
+
+#include <iostream>
+
+#include "commands/registry.hpp"
+#include "eyecontact/core/version.hpp"
+
+namespace eyecontact::apps {
+
+std::vector<AddCommands>& registry() {
+  static std::vector<AddCommands> r;
+  return r;
+}
+
+CLI::App* group(CLI::App& root, const std::string& name, const std::string& description) {
+  for (CLI::App* sub : root.get_subcommands([](CLI::App*) { return true; }))
+    if (sub->get_name() == name) return sub;
+  CLI::App* g = root.add_subcommand(name, description);
+  g->require_subcommand(1);
+  return g;
+}
+
+}  // namespace eyecontact::apps
+
+int main(int argc, char** argv) {
+  using namespace eyecontact::apps;
+  CLI::App app{"eyecontact — the operator's tool for the eye-contact robot head", "eyecontact"};
+  app.set_version_flag("--version", std::string("eyecontact ") + std::string(eyecontact::kVersion));
+  app.require_subcommand(1);
+  app.footer("\nExit codes: 0 ok; 1 the device or input failed; 2 bad command line.\n"
+             "Run 'eyecontact COMMAND --help' for a command's options.");
+  Context ctx;
+  for (AddCommands add : registry()) add(app, ctx);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::CallForVersion& v) {
+    std::cout << v.what() << "\n";
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) {  // help of a subcommand
+      return app.exit(e);
+    }
+    std::cerr << "eyecontact: " << e.what() << "\nTry 'eyecontact --help' for usage.\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "eyecontact: " << e.what() << "\n";
+    return 1;
+  }
+  return ctx.exit_code;
+}

@@ -1,0 +1,102 @@
+#include "eyecontact/devices/serial/pty.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
+#include <sys/stat.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+#include <system_error>
+
+namespace eyecontact::serial {
+
+PtyDevice::PtyDevice(std::string link_path) : link_path_(std::move(link_path)) { create(); }
+
+PtyDevice::~PtyDevice() {
+  unplug();
+}
+
+void PtyDevice::create() {
+  int master = -1, slave = -1;
+  char name[256] = {};
+  if (openpty(&master, &slave, name, nullptr, nullptr) != 0)
+    throw std::system_error(errno, std::generic_category(), "openpty");
+  // Raw mode on the slave: the line discipline must not echo, translate CR/LF or buffer lines —
+  // a serial device sends bytes, not terminal text.
+  termios t{};
+  tcgetattr(slave, &t);
+  cfmakeraw(&t);
+  tcsetattr(slave, TCSANOW, &t);
+  fcntl(master, F_SETFD, FD_CLOEXEC);
+  fcntl(slave, F_SETFD, FD_CLOEXEC);
+  master_ = master;
+  slave_keepalive_ = slave;
+  slave_path_ = name;
+  struct stat st {};
+  if (lstat(link_path_.c_str(), &st) == 0) {
+    if (!S_ISLNK(st.st_mode)) {
+      close_fds();
+      throw std::runtime_error(link_path_ + " exists and is not a symlink; refusing to replace it");
+    }
+    ::unlink(link_path_.c_str());
+  }
+  if (::symlink(slave_path_.c_str(), link_path_.c_str()) != 0) {
+    const int err = errno;
+    close_fds();
+    throw std::system_error(err, std::generic_category(), "symlink " + link_path_);
+  }
+}
+
+std::size_t PtyDevice::read(std::span<char> buffer, std::chrono::milliseconds timeout) {
+  if (master_ < 0) {
+    ::usleep(static_cast<useconds_t>(std::chrono::microseconds(timeout).count()));
+    return 0;
+  }
+  pollfd p{master_, POLLIN, 0};
+  if (::poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return 0;
+  const ssize_t n = ::read(master_, buffer.data(), buffer.size());
+  return n > 0 ? static_cast<std::size_t>(n) : 0;
+}
+
+std::size_t PtyDevice::write(std::string_view bytes) {
+  if (master_ < 0) return 0;
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(master_, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      if (errno == EAGAIN) {
+        pollfd p{master_, POLLOUT, 0};
+        ::poll(&p, 1, 100);
+        continue;
+      }
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return done;
+}
+
+void PtyDevice::close_fds() {
+  if (slave_keepalive_ >= 0) ::close(slave_keepalive_);
+  if (master_ >= 0) ::close(master_);
+  slave_keepalive_ = -1;
+  master_ = -1;
+}
+
+void PtyDevice::unplug() {
+  if (master_ < 0) return;
+  ::unlink(link_path_.c_str());  // the device node disappears first, as with a USB unplug
+  close_fds();
+}
+
+void PtyDevice::replug() {
+  if (master_ >= 0) return;
+  create();
+}
+
+}  // namespace eyecontact::serial

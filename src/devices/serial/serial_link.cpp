@@ -1,0 +1,230 @@
+// Serial and TCP links on Boost.Asio. Asio's headers stay in this file (they are slow to
+// compile). Every read and write runs the io_context for at most its timeout, so a dead device
+// costs a timeout, never a hang.
+
+#include <utility>  // before Asio: GCC 12 + Boost 1.74 in C++20 needs std::exchange declared
+#include <boost/asio.hpp>
+
+#include <fcntl.h>
+#include <termios.h>
+
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "eyecontact/devices/serial/link.hpp"
+
+namespace eyecontact::serial {
+namespace {
+
+namespace asio = boost::asio;
+
+// Runs one async operation for at most `timeout`; cancels it on timeout.
+template <class Stream, class Start>
+std::pair<boost::system::error_code, std::size_t> run_with_timeout(
+    asio::io_context& io, Stream& stream, std::chrono::milliseconds timeout, Start&& start) {
+  std::optional<boost::system::error_code> result;
+  std::size_t n = 0;
+  io.restart();
+  start([&](const boost::system::error_code& ec, std::size_t bytes) {
+    result = ec;
+    n = bytes;
+  });
+  io.run_for(timeout);
+  if (!result) {
+    boost::system::error_code ignored;
+    stream.cancel(ignored);
+    io.restart();
+    io.run();  // let the cancelled handler run
+    return {asio::error::timed_out, n};
+  }
+  return {*result, n};
+}
+
+ReadStatus classify(const boost::system::error_code& ec) {
+  if (ec == asio::error::eof || ec == asio::error::connection_reset ||
+      ec == asio::error::broken_pipe || ec == asio::error::not_connected)
+    return ReadStatus::kClosed;
+  return ReadStatus::kError;
+}
+
+class SerialLink final : public Link {
+ public:
+  SerialLink(std::string path, unsigned baud) : path_(std::move(path)), baud_(baud), port_(io_) {}
+
+  bool open() override {
+    close();
+    boost::system::error_code ec;
+    port_.open(path_, ec);
+    if (ec) {
+      error_ = fmt::format("cannot open {}: {}", path_, ec.message());
+      return false;
+    }
+    using sp = asio::serial_port_base;
+    port_.set_option(sp::baud_rate(baud_), ec);
+    if (!ec) port_.set_option(sp::character_size(8), ec);
+    if (!ec) port_.set_option(sp::parity(sp::parity::none), ec);
+    if (!ec) port_.set_option(sp::stop_bits(sp::stop_bits::one), ec);
+    if (!ec) port_.set_option(sp::flow_control(sp::flow_control::none), ec);
+    if (ec) {
+      error_ = fmt::format("cannot configure {} for {} 8N1: {}", path_, baud_, ec.message());
+      close();
+      return false;
+    }
+    error_.clear();
+    return true;
+  }
+
+  void close() override {
+    boost::system::error_code ignored;
+    if (port_.is_open()) port_.close(ignored);
+  }
+
+  bool is_open() const override { return port_.is_open(); }
+
+  ReadResult read(std::span<char> buffer, std::chrono::milliseconds timeout) override {
+    if (!port_.is_open()) return {ReadStatus::kClosed, 0};
+    auto [ec, n] = run_with_timeout(io_, port_, timeout, [&](auto handler) {
+      port_.async_read_some(asio::buffer(buffer.data(), buffer.size()), handler);
+    });
+    if (ec == asio::error::timed_out) return {ReadStatus::kTimeout, 0};
+    if (ec) {
+      error_ = fmt::format("read {}: {}", path_, ec.message());
+      return {classify(ec), 0};
+    }
+    return {ReadStatus::kData, n};
+  }
+
+  bool write(std::string_view bytes, std::chrono::milliseconds timeout) override {
+    if (!port_.is_open()) {
+      error_ = path_ + " is not open";
+      return false;
+    }
+    auto [ec, n] = run_with_timeout(io_, port_, timeout, [&](auto handler) {
+      asio::async_write(port_, asio::buffer(bytes.data(), bytes.size()), handler);
+    });
+    if (ec) {
+      error_ = fmt::format("write {}: {}", path_, ec.message());
+      return false;
+    }
+    return n == bytes.size();
+  }
+
+  void drain_input() override {
+    if (port_.is_open()) ::tcflush(port_.native_handle(), TCIFLUSH);
+  }
+
+  bool set_baud(unsigned baud) override {
+    baud_ = baud;
+    if (!port_.is_open()) return true;
+    boost::system::error_code ec;
+    port_.set_option(asio::serial_port_base::baud_rate(baud), ec);
+    if (ec) error_ = fmt::format("cannot set {} to {} bit/s: {}", path_, baud, ec.message());
+    return !ec;
+  }
+
+  const std::string& error() const override { return error_; }
+  std::string describe() const override { return fmt::format("serial {} @{}", path_, baud_); }
+
+ private:
+  std::string path_;
+  unsigned baud_;
+  asio::io_context io_;
+  asio::serial_port port_;
+  std::string error_;
+};
+
+class TcpLink final : public Link {
+ public:
+  TcpLink(std::string host, unsigned short port)
+      : host_(std::move(host)), port_(port), socket_(io_) {}
+
+  bool open() override {
+    close();
+    boost::system::error_code ec;
+    asio::ip::tcp::resolver resolver(io_);
+    auto endpoints = resolver.resolve(host_, std::to_string(port_), ec);
+    if (ec) {
+      error_ = fmt::format("cannot resolve {}: {}", host_, ec.message());
+      return false;
+    }
+    auto [cec, unused] = run_with_timeout(io_, socket_, std::chrono::seconds(3), [&](auto handler) {
+      asio::async_connect(socket_, endpoints,
+                          [handler](const boost::system::error_code& e, const auto&) {
+                            handler(e, 0);
+                          });
+    });
+    (void)unused;
+    if (cec) {
+      error_ = fmt::format("cannot connect to {}:{}: {}", host_, port_, cec.message());
+      close();
+      return false;
+    }
+    socket_.set_option(asio::ip::tcp::no_delay(true), ec);
+    error_.clear();
+    return true;
+  }
+
+  void close() override {
+    boost::system::error_code ignored;
+    if (socket_.is_open()) socket_.close(ignored);
+  }
+  bool is_open() const override { return socket_.is_open(); }
+
+  ReadResult read(std::span<char> buffer, std::chrono::milliseconds timeout) override {
+    if (!socket_.is_open()) return {ReadStatus::kClosed, 0};
+    auto [ec, n] = run_with_timeout(io_, socket_, timeout, [&](auto handler) {
+      socket_.async_read_some(asio::buffer(buffer.data(), buffer.size()), handler);
+    });
+    if (ec == asio::error::timed_out) return {ReadStatus::kTimeout, 0};
+    if (ec) {
+      error_ = fmt::format("read {}:{}: {}", host_, port_, ec.message());
+      return {classify(ec), 0};
+    }
+    return {ReadStatus::kData, n};
+  }
+
+  bool write(std::string_view bytes, std::chrono::milliseconds timeout) override {
+    if (!socket_.is_open()) {
+      error_ = "not connected";
+      return false;
+    }
+    auto [ec, n] = run_with_timeout(io_, socket_, timeout, [&](auto handler) {
+      asio::async_write(socket_, asio::buffer(bytes.data(), bytes.size()), handler);
+    });
+    if (ec) {
+      error_ = fmt::format("write {}:{}: {}", host_, port_, ec.message());
+      return false;
+    }
+    return n == bytes.size();
+  }
+
+  void drain_input() override {
+    if (!socket_.is_open()) return;
+    char buf[4096];
+    boost::system::error_code ec;
+    while (socket_.available(ec) > 0 && !ec) socket_.read_some(asio::buffer(buf), ec);
+  }
+  bool set_baud(unsigned) override { return true; }
+  const std::string& error() const override { return error_; }
+  std::string describe() const override { return fmt::format("tcp {}:{}", host_, port_); }
+
+ private:
+  std::string host_;
+  unsigned short port_;
+  asio::io_context io_;
+  asio::ip::tcp::socket socket_;
+  std::string error_;
+};
+
+}  // namespace
+
+std::unique_ptr<Link> make_serial_link(std::string path, unsigned baud) {
+  return std::make_unique<SerialLink>(std::move(path), baud);
+}
+
+std::unique_ptr<Link> make_tcp_link(std::string host, unsigned short port) {
+  return std::make_unique<TcpLink>(std::move(host), port);
+}
+
+}  // namespace eyecontact::serial

@@ -1,0 +1,3 @@
+list(APPEND DEVICES_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/pty.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/serial_link.cpp)

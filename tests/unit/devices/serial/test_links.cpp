@@ -1,0 +1,149 @@
+// The transports over real pseudo-terminals and loopback TCP: bytes both ways, timeouts, and
+// what a driver sees when the device is unplugged and plugged back.
+
+#include <gtest/gtest.h>
+
+#include <sys/socket.h>
+#include <netinet/in.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "eyecontact/devices/serial/link.hpp"
+#include "eyecontact/devices/serial/pty.hpp"
+#include "test_support/temp_dir.hpp"
+
+namespace eyecontact::serial {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string read_exactly(Link& link, std::size_t n, std::chrono::milliseconds timeout) {
+  std::string got;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  char buf[256];
+  while (got.size() < n && std::chrono::steady_clock::now() < deadline) {
+    auto r = link.read(buf, 50ms);
+    if (r.status == ReadStatus::kData) got.append(buf, r.n);
+  }
+  return got;
+}
+
+std::string read_device(PtyDevice& dev, std::size_t n) {
+  std::string got;
+  char buf[256];
+  for (int i = 0; i < 40 && got.size() < n; ++i) {
+    const std::size_t k = dev.read(buf, 50ms);
+    got.append(buf, k);
+  }
+  return got;
+}
+
+TEST(PtyDevice, SerialLinkTalksThroughTheSymlinkBothWaysRawBytes) {
+  test_support::TempDir dir;
+  const std::string path = dir.path() + "/laser";
+  PtyDevice dev(path);
+  EXPECT_TRUE(std::filesystem::is_symlink(path));
+  auto link = make_serial_link(path, 115200);
+  ASSERT_TRUE(link->open()) << link->error();
+  EXPECT_NE(link->describe().find("115200"), std::string::npos);
+  // CR, LF and control bytes must pass untouched (raw mode on both sides).
+  const std::string request = "MD0044072501000\r\n\x03\x7f";
+  ASSERT_TRUE(link->write(request, 1s)) << link->error();
+  EXPECT_EQ(read_device(dev, request.size()), request);
+  const std::string reply = "MD0044072501000\n00P\n\n";
+  dev.write(reply);
+  EXPECT_EQ(read_exactly(*link, reply.size(), 2s), reply);
+}
+
+TEST(PtyDevice, ReadTimesOutQuietlyWhenTheDeviceSaysNothing) {
+  test_support::TempDir dir;
+  PtyDevice dev(dir.path() + "/ptu");
+  auto link = make_serial_link(dir.path() + "/ptu", 9600);
+  ASSERT_TRUE(link->open());
+  char buf[16];
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = link->read(buf, 100ms);
+  const auto took = std::chrono::steady_clock::now() - t0;
+  EXPECT_EQ(r.status, ReadStatus::kTimeout);
+  EXPECT_GE(took, 90ms);
+  EXPECT_LT(took, 1s);
+}
+
+TEST(PtyDevice, UnplugIsSeenByTheDriverAndReplugCanBeReopened) {
+  test_support::TempDir dir;
+  const std::string path = dir.path() + "/laser";
+  PtyDevice dev(path);
+  auto link = make_serial_link(path, 19200);
+  ASSERT_TRUE(link->open());
+  dev.unplug();
+  EXPECT_FALSE(std::filesystem::exists(path));
+  char buf[16];
+  ReadResult r;
+  for (int i = 0; i < 20; ++i) {
+    r = link->read(buf, 50ms);
+    if (r.status != ReadStatus::kTimeout) break;
+  }
+  EXPECT_TRUE(r.status == ReadStatus::kClosed || r.status == ReadStatus::kError);
+  link->close();
+  EXPECT_FALSE(link->open());  // ENOENT while unplugged
+  EXPECT_NE(link->error().find("No such file"), std::string::npos) << link->error();
+  dev.replug();
+  ASSERT_TRUE(link->open()) << link->error();
+  ASSERT_TRUE(link->write("QT\n", 1s));
+  EXPECT_EQ(read_device(dev, 3), "QT\n");
+}
+
+TEST(PtyDevice, RefusesToReplaceARegularFile) {
+  test_support::TempDir dir;
+  const std::string path = dir.path() + "/not-a-link";
+  { std::FILE* f = std::fopen(path.c_str(), "w"); std::fclose(f); }
+  EXPECT_THROW(PtyDevice dev(path), std::runtime_error);
+  EXPECT_TRUE(std::filesystem::is_regular_file(path));
+}
+
+TEST(SerialLink, MissingDeviceIsAnErrorValue) {
+  auto link = make_serial_link("/dev/eyecontact-does-not-exist", 9600);
+  EXPECT_FALSE(link->open());
+  EXPECT_FALSE(link->is_open());
+  EXPECT_FALSE(link->write("x", 100ms));
+  char buf[4];
+  EXPECT_EQ(link->read(buf, 10ms).status, ReadStatus::kClosed);
+}
+
+TEST(TcpLink, TalksToALoopbackPeerAndSeesItClose) {
+  const int srv = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(srv, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  socklen_t len = sizeof a;
+  ::getsockname(srv, reinterpret_cast<sockaddr*>(&a), &len);
+  ::listen(srv, 1);
+  const unsigned short port = ntohs(a.sin_port);
+  std::thread peer([srv] {
+    const int c = ::accept(srv, nullptr, nullptr);
+    char buf[8];
+    const ssize_t n = ::read(c, buf, 3);
+    if (n == 3) (void)!::write(c, "00P\n", 4);
+    ::close(c);
+  });
+  auto link = make_tcp_link("127.0.0.1", port);
+  ASSERT_TRUE(link->open()) << link->error();
+  ASSERT_TRUE(link->write("QT\n", 1s));
+  EXPECT_EQ(read_exactly(*link, 4, 2s), "00P\n");
+  char buf[8];
+  ReadResult r;
+  for (int i = 0; i < 20; ++i) {
+    r = link->read(buf, 50ms);
+    if (r.status != ReadStatus::kTimeout) break;
+  }
+  EXPECT_EQ(r.status, ReadStatus::kClosed);
+  peer.join();
+  ::close(srv);
+}
+
+}  // namespace
+}  // namespace eyecontact::serial
