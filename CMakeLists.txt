@@ -53,3 +53,10 @@ endif()
 if(EYECONTACT_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# Installation: binaries, the robot config, the systemd unit and its user.
+include(GNUInstallDirs)
+install(TARGETS eyecontactd eyecontact RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES config/eyecontact.yaml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/eyecontact)
+install(FILES systemd/eyecontactd.service DESTINATION lib/systemd/system)
+install(FILES systemd/eyecontact.sysusers.conf DESTINATION lib/sysusers.d RENAME eyecontact.conf)

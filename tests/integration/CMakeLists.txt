@@ -12,5 +12,17 @@ find_program(SYSTEMD_ANALYZE systemd-analyze)
 if(SYSTEMD_ANALYZE)
   add_test(NAME systemd_unit_verifies
            COMMAND ${PROJECT_SOURCE_DIR}/tools/verify-unit $<TARGET_FILE:eyecontactd> 2.5)
-  set_tests_properties(systemd_unit_verifies PROPERTIES LABELS unit)
+  # …and the checker itself can fail: a typo and a unit without hardening are rejected.
+  add_test(NAME systemd_unit_check_rejects_typo
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/verify-unit $<TARGET_FILE:eyecontactd> 2.5
+                   ${PROJECT_SOURCE_DIR}/tests/data/typo.service)
+  add_test(NAME systemd_unit_check_rejects_unhardened
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/verify-unit $<TARGET_FILE:eyecontactd> 2.5
+                   ${PROJECT_SOURCE_DIR}/tests/data/unhardened.service)
+  set_tests_properties(systemd_unit_check_rejects_typo PROPERTIES
+                       PASS_REGULAR_EXPRESSION "Unknown key 'Restrat'.*printed warnings")
+  set_tests_properties(systemd_unit_check_rejects_unhardened PROPERTIES
+                       PASS_REGULAR_EXPRESSION "exposure [0-9.]+ is above 2.5")
+  set_tests_properties(systemd_unit_verifies systemd_unit_check_rejects_typo
+                       systemd_unit_check_rejects_unhardened PROPERTIES LABELS unit)
 endif()
