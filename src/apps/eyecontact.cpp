@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include "cli_support.hpp"
 #include "commands/registry.hpp"
 #include "eyecontact/core/version.hpp"
 
@@ -34,19 +35,7 @@ int main(int argc, char** argv) {
   Context ctx;
   for (AddCommands add : registry()) add(app, ctx);
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::CallForVersion& v) {
-    std::cout << v.what() << "\n";
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) {  // help of a subcommand
-      return app.exit(e);
-    }
-    std::cerr << "eyecontact: " << e.what() << "\nTry 'eyecontact --help' for usage.\n";
-    return 2;
+    if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
   } catch (const std::exception& e) {
     std::cerr << "eyecontact: " << e.what() << "\n";
     return 1;

@@ -9,19 +9,11 @@
 #include "eyecontact/core/logging.hpp"
 #include "eyecontact/core/version.hpp"
 #include "eyecontact/runtime/daemon.hpp"
+#include "cli_support.hpp"
 
 namespace {
 
-std::string identifier_check(const std::string& s) {
-  if (s.empty() || s.size() > 64) return "must be 1 to 64 characters";
-  for (char ch : s) {
-    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
-                    (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' || ch == '.';
-    if (!ok) return "allowed: letters, digits, '_', '-', '.'";
-  }
-  if (s == "." || s == "..") return "'.' and '..' are not allowed";
-  return {};
-}
+std::string identifier_check(const std::string& s) { return eyecontact::check_identifier(s); }
 
 constexpr const char* kFooter = R"(
 Exit codes: 0 ok; 2 bad command line; 70 internal error; 73 the session folder or record
@@ -80,18 +72,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Validator(
           [](const std::string& s) { return eyecontact::logging::check_levels(s); }, "LEVELS"));
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::CallForVersion& v) {
-    std::cout << v.what() << "\n";
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "eyecontactd: " << e.what() << "\nTry 'eyecontactd --help' for usage.\n";
-    return eyecontact::kExitUsage;
-  }
+  if (const int code = eyecontact::apps::parse_command_line(app, argc, argv); code >= 0)
+    return code;
 
   if (!config.empty()) o.config_path = config;
   if (!condition.empty()) o.condition = eyecontact::parse_condition(condition);

@@ -90,7 +90,10 @@ namespace {
 // Returns why a text value is not allowed, or empty when it is.
 using TextCheck = std::string (*)(std::string_view);
 
+}  // namespace
+
 std::string check_identifier(std::string_view s) {
+  if (s.empty()) return "must not be empty";
   if (s.size() > 64) return "longer than 64 characters";
   for (char ch : s) {
     const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
@@ -100,6 +103,8 @@ std::string check_identifier(std::string_view s) {
   if (s == "." || s == "..") return "'.' and '..' are not allowed";
   return {};
 }
+
+namespace {
 
 std::string check_log_levels(std::string_view s) { return logging::check_levels(s); }
 

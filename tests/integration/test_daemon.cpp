@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -205,6 +206,25 @@ TEST(Daemon, TellsSystemdWhenReadyAndFeedsTheWatchdogFromTheLoop) {
   EXPECT_GE(pings, 2);  // every ~200 ms while the loop runs
   EXPECT_EQ(rest.empty() ? "" : rest.back(), "STOPPING=1");
   EXPECT_EQ(p.wait_exit(5s), 0);
+}
+
+TEST(Daemon, LogLevelsComeFromTheFlagOrSpdlogLevel) {
+  test_support::TempDir dir;
+  auto log_of = [&](const std::vector<std::string>& extra,
+                    const std::map<std::string, std::string>& env, const std::string& id) {
+    std::vector<std::string> args = {"--sim", "--fast", "--duration", "1", "--log-dir",
+                                     dir.path(), "--session", id};
+    args.insert(args.end(), extra.begin(), extra.end());
+    Process p(kDaemon, args, env);
+    EXPECT_EQ(p.wait_exit(20s), 0) << p.err();
+    std::ifstream in(fs::path(dir.path()) / id / "operator.log");
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_NE(log_of({}, {}, "a").find(" info  [core] session a"), std::string::npos);
+  EXPECT_EQ(log_of({}, {{"SPDLOG_LEVEL", "warn"}}, "b").find(" info "), std::string::npos);
+  const std::string c = log_of({"--log-level", "warn,core=info"}, {}, "c");
+  EXPECT_NE(c.find("[core]"), std::string::npos);
+  EXPECT_EQ(c.find("[loop]"), std::string::npos);  // loop's info lines are below warn
 }
 
 TEST(Daemon, FastSimulationIsDeterministicForASeed) {

@@ -107,6 +107,10 @@ class ConfigError : public std::runtime_error {
 Config parse_config(std::string_view yaml_text, const std::string& source);
 // Reads a file and parses it; a missing or unreadable file is a ConfigError too.
 Config load_config_file(const std::string& path);
+// Why `s` cannot be an id (participant, session) that becomes part of a folder name, or empty
+// when it can: 1–64 letters, digits, '_', '-', '.'.
+std::string check_identifier(std::string_view s);
+
 // The effective configuration as YAML, with every key (what a session folder keeps).
 std::string emit_config(const Config& config);
 

@@ -32,6 +32,8 @@ void PtyDevice::create() {
   cfmakeraw(&t);
   tcsetattr(slave, TCSANOW, &t);
   fcntl(master, F_SETFD, FD_CLOEXEC);
+  // Non-blocking master: write() waits in poll() (EAGAIN path), so a timed write can give up.
+  fcntl(master, F_SETFL, fcntl(master, F_GETFL) | O_NONBLOCK);
   fcntl(slave, F_SETFD, FD_CLOEXEC);
   master_ = master;
   slave_keepalive_ = slave;
@@ -72,6 +74,29 @@ std::size_t PtyDevice::write(std::string_view bytes) {
       if (errno == EAGAIN) {
         pollfd p{master_, POLLOUT, 0};
         ::poll(&p, 1, 100);
+        continue;
+      }
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return done;
+}
+
+std::size_t PtyDevice::write(std::string_view bytes, std::chrono::milliseconds timeout) {
+  if (master_ < 0) return 0;
+  std::size_t done = 0;
+  int waited_ms = 0;
+  const int timeout_ms = static_cast<int>(timeout.count());
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(master_, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      if (errno == EAGAIN && waited_ms < timeout_ms) {
+        constexpr int kSliceMs = 10;
+        pollfd p{master_, POLLOUT, 0};
+        ::poll(&p, 1, kSliceMs);
+        waited_ms += kSliceMs;
         continue;
       }
       break;

@@ -1,5 +1,5 @@
 eyecontact_test(test_runtime
-  SOURCES test_tick_loop.cpp test_session.cpp test_systemd_notify.cpp
+  SOURCES test_tick_loop.cpp test_session.cpp test_systemd_notify.cpp test_realtime.cpp
   DEPENDS eyecontact::runtime nlohmann_json::nlohmann_json)
 eyecontact_test(test_runtime_threaded
   SOURCES test_pipeline.cpp

@@ -29,6 +29,11 @@ class PtyDevice {
   // Writes all bytes (drops them when unplugged, like a cable that is not there). Returns the
   // number written.
   std::size_t write(std::string_view bytes);
+  // Like write(), but gives up after `timeout` when the pty's buffer stays full (nobody reads the
+  // slave): the rest is dropped, as a sensor's USB buffer drops what no host fetches. Returns
+  // the number of bytes written. An emulator uses it so that a host that went away never blocks
+  // the emulator's thread.
+  std::size_t write(std::string_view bytes, std::chrono::milliseconds timeout);
 
   void unplug();
   void replug();

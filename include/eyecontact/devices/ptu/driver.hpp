@@ -1,0 +1,195 @@
+#pragma once
+// PtuDriver: the host side of a PTU-D46 on a serial line (PROTOCOLS.md Part B), implementing the
+// PanTiltUnit interface the daemon's ptu-driver thread calls. The bytes go through a
+// serial::Link (a real port, or a pty in tests), the protocol through the sans-IO host codec
+// (host_codec.hpp); this class owns only the dialogue policy: bring-up, transactions with
+// timeouts, resync, feedback polling, host-side limits, reconnection.
+//
+// Threading: one thread (the ptu-driver thread) calls every method; the class does no locking.
+// Blocking: command() waits for the unit's replies (bounded by Options::reply_timeout per reply);
+// poll() returns within its timeout plus at most one reconnect attempt (a few reply timeouts).
+// Device trouble never throws: it is counted in Stats, logged on the "ptu" logger and answered by
+// resync or reconnection. Only programmer mistakes (a null link) throw, at construction.
+//
+// Host-side safety (SPEC "Hardware facts": the PTU is never commanded outside its limits): every
+// position target is clamped to the PN/PX/TN/TX the unit reported and every speed to its PL/PU,
+// TL/TU, before any byte is written. Nothing here is hard-coded from the manual's example unit.
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "eyecontact/core/clock.hpp"
+#include "eyecontact/core/observations.hpp"
+#include "eyecontact/devices/pan_tilt.hpp"
+#include "eyecontact/devices/ptu/conversions.hpp"
+#include "eyecontact/devices/ptu/host_codec.hpp"
+#include "eyecontact/devices/ptu/protocol.hpp"
+#include "eyecontact/devices/serial/link.hpp"
+
+namespace eyecontact::ptu {
+
+struct PtuDriverOptions {
+  // Per reply. At 9600 baud a 10-byte reply takes ~10 ms (B1); FLIR uses 200 ms read timeouts (B8).
+  std::chrono::milliseconds reply_timeout{250};
+  // How long start() keeps trying while the unit is still in its power-up banner/homing and gives
+  // no or odd answers (B7, Part C #11). FLIR waits 30 s for a reset; 40 s leaves a margin.
+  Nanos startup_timeout = std::chrono::seconds(40);
+  // Pause between two bring-up attempts inside start().
+  Nanos startup_retry = std::chrono::milliseconds(250);
+  // `R` recalibration: FLIR home() waits up to 30 s for `!T!T!P!P*` (B7).
+  Nanos reset_timeout = std::chrono::seconds(40);
+  // Position feedback: the record needs >= 10 Hz while moving (SPEC events `ptu`); 20 Hz gives
+  // margin for a lost reply. Idle polls only prove the unit is alive. (flir_ptu #27: a period of
+  // 0 floods the line, so both are > 0 by construction.)
+  Nanos feedback_period_moving = std::chrono::milliseconds(50);
+  Nanos feedback_period_idle = std::chrono::milliseconds(500);
+  // This many reply timeouts in a row = the unit went silent: reconnect (flir_ptu #14/#20).
+  int max_consecutive_timeouts = 3;
+  // Reconnect backoff (doubling): no reconnect storm after an unplug (Part C #10).
+  Nanos reconnect_backoff_initial = std::chrono::milliseconds(100);
+  Nanos reconnect_backoff_max = std::chrono::seconds(2);
+  // Bring-up values (PR, PN, …) are read twice and must agree: a dropped digit must not become
+  // a limit.
+  bool verify_unit_values = true;
+  // PTU dialogue capture (`ptu.log`, SPEC sessions): appended, one line per direction and line.
+  std::string capture_path;
+};
+
+// What the unit said about itself at the last bring-up (B7 "Always query").
+struct PtuUnitInfo {
+  std::string firmware;  // `V`
+  double pan_resolution_arcsec = 0.0;
+  double tilt_resolution_arcsec = 0.0;
+  PanTiltScale scale;
+  std::int32_t pan_min_pos = 0, pan_max_pos = 0;    // PN / PX
+  std::int32_t tilt_min_pos = 0, tilt_max_pos = 0;  // TN / TX
+  std::int32_t pan_lower_speed_pos_s = 0, pan_upper_speed_pos_s = 0;    // PL / PU
+  std::int32_t tilt_lower_speed_pos_s = 0, tilt_upper_speed_pos_s = 0;  // TL / TU
+
+  double pan_min_rad() const { return scale.pan.to_rad(pan_min_pos); }
+  double pan_max_rad() const { return scale.pan.to_rad(pan_max_pos); }
+  double tilt_min_rad() const { return scale.tilt.to_rad(tilt_min_pos); }
+  double tilt_max_rad() const { return scale.tilt.to_rad(tilt_max_pos); }
+};
+
+struct PtuDriverStats {
+  std::uint64_t garbage_lines = 0;    // lines not starting with `*`/`!` (Part C #13), ignored
+  std::uint64_t failures = 0;         // `!` replies
+  std::uint64_t timeouts = 0;         // a reply that did not come in time
+  std::uint64_t mismatches = 0;       // a reply that did not fit the command (query vs set)
+  std::uint64_t resyncs = 0;          // drain + re-query after a timeout or mismatch
+  std::uint64_t position_clamps = 0;  // targets outside PN/PX/TN/TX, per axis
+  std::uint64_t speed_clamps = 0;     // speeds outside PL/PU/TL/TU, per axis
+  std::uint64_t limit_hits = 0;       // asynchronous `!P`/`!T` (B3)
+  std::uint64_t implausible_samples = 0;  // feedback faster than the unit can move, dropped
+  std::uint64_t link_losses = 0;      // EOF/EIO/write failure or silence
+  std::uint64_t connect_attempts = 0; // bring-up attempts (start() and reconnects)
+  std::uint64_t reconnects = 0;       // successful bring-ups after a link loss
+  std::uint64_t commands_sent = 0;    // PtuCommands acknowledged by the unit
+  std::uint64_t commands_dropped = 0; // PtuCommands given while disconnected
+  std::uint64_t feedback_samples = 0;
+  Nanos last_reconnect_duration{0};   // from the link loss to ready again
+};
+
+class PtuDriver final : public PanTiltUnit {
+ public:
+  PtuDriver(std::unique_ptr<serial::Link> link, Clock& clock, PtuDriverOptions options = {});
+  ~PtuDriver() override;
+  PtuDriver(const PtuDriver&) = delete;
+  PtuDriver& operator=(const PtuDriver&) = delete;
+
+  // Opens the link and brings the unit up, retrying for up to options.startup_timeout.
+  // False when the unit never answered properly; poll() keeps trying to reconnect afterwards.
+  bool start();
+  bool connected() const { return connected_; }
+
+  // PanTiltUnit. command() clamps to the unit's limits; dropped (and counted) while disconnected.
+  void command(const PtuCommand& cmd) override;
+  bool poll(PtuState& out, std::chrono::milliseconds timeout) override;
+
+  // `R`: full recalibration (B7), then the unit's values are queried again (limits are found at
+  // reset, D46-16). Not what kHome does (Part C #15).
+  bool recalibrate();
+
+  const PtuUnitInfo& unit() const { return unit_; }
+  const PtuDriverStats& stats() const { return stats_; }
+  const PtuState& state() const { return state_; }
+  const std::string& last_error() const { return last_error_; }
+
+ private:
+  struct Request {
+    Op op;
+    std::optional<std::int32_t> value;  // absent = query
+  };
+  enum class Outcome { kOk, kTimeout, kMismatch, kLinkLost };
+  struct Exchange {
+    Outcome outcome = Outcome::kTimeout;
+    std::vector<Reply> replies;  // one per request when kOk (kFailure replies included)
+  };
+
+  Exchange exchange(const std::vector<Request>& requests);
+  Exchange exchange_with_retry(const std::vector<Request>& requests);
+  bool write_bytes(std::string_view bytes);
+  // Reads once for up to `timeout`; parsed replies go to pending_. False when the link is lost.
+  bool read_some(std::chrono::milliseconds timeout);
+  void handle_async(const Reply& r);  // limit hits, resets, garbage
+  void resync();
+  void discard_until_quiet(std::chrono::milliseconds quiet, std::chrono::milliseconds max);
+
+  bool bring_up_once();
+  bool query_unit(PtuUnitInfo& info);
+  bool read_position(bool retry);
+  void lose_link(std::string_view why);
+  void try_reconnect();
+
+  void move_to(double pan_rad, double tilt_rad, double speed_rad_s, std::uint32_t seq,
+               std::string_view what);
+  std::int32_t clamp_position(std::int32_t pos, std::int32_t lo, std::int32_t hi,
+                              std::string_view axis);
+  std::int32_t clamp_speed(double speed_rad_s, const AxisScale& scale, std::int32_t lo,
+                           std::int32_t hi, std::string_view axis);
+
+  void capture(char direction, std::string_view text);
+  void capture_rx(std::string_view bytes);
+  void sleep_for(Nanos d);
+
+  std::unique_ptr<serial::Link> link_;
+  Clock& clock_;
+  PtuDriverOptions options_;
+  ReplyParser parser_;
+  std::vector<Reply> pending_;  // parsed, not yet consumed replies
+  std::string tx_;
+  PtuUnitInfo unit_;
+  PtuDriverStats stats_;
+  PtuState state_;
+  std::string last_error_;
+
+  bool connected_ = false;
+  bool ever_connected_ = false;
+  int consecutive_timeouts_ = 0;
+  Nanos lost_at_{0};
+  Nanos next_reconnect_{0};
+  Nanos backoff_{0};
+  Nanos next_feedback_{0};
+  Nanos last_sample_at_{0};
+  bool have_sample_ = false;
+  std::int32_t pan_pos_ = 0, tilt_pos_ = 0;
+  std::int32_t pan_target_pos_ = 0, tilt_target_pos_ = 0;
+  bool target_pending_ = false;
+  Nanos move_started_{0};
+  std::optional<std::int32_t> pan_speed_sent_, tilt_speed_sent_;
+  std::vector<std::pair<char, std::int32_t>> logged_speed_clamps_;  // (axis, requested pos/s)
+  bool reset_seen_ = false;
+
+  std::FILE* capture_ = nullptr;
+  std::string capture_rx_line_;
+};
+
+}  // namespace eyecontact::ptu

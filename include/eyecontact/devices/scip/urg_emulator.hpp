@@ -1,0 +1,127 @@
+#pragma once
+// UrgEmulator: the threaded shell around UrgModel (PROTOCOLS.md A10). It owns a PtyDevice (the
+// emulated serial line, published as a symlink) and moves bytes between it and the model on a
+// real-time Clock, adding the link-level faults the model cannot express: the device node
+// disappearing (unplug, Part C #10) and coming back, and a sensor that goes silent.
+//
+// Threading: start()/stop() or run(stop_flag) from one owner thread; the fault controls and
+// stats() may be called from any thread (they take the emulator's mutex).
+//
+// RoomScene: what the emulated laser sees — the walls of a rectangular room and ellipses
+// (person bodies), ray-cast per step with angle(step) = (step − 384)·2π/1024, CCW from the
+// laser's x axis (A8).
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "eyecontact/core/clock.hpp"
+#include "eyecontact/devices/scip/urg_model.hpp"
+#include "eyecontact/devices/serial/pty.hpp"
+
+namespace eyecontact::scip {
+
+struct SceneEllipse {
+  double x_m = 0.0, y_m = 0.0;  // centre in the laser frame (x ahead, y left)
+  double theta_rad = 0.0;       // orientation of the a axis, CCW from x
+  double a_m = 0.25, b_m = 0.15;  // semi-axes (a typical body: shoulders × chest)
+};
+
+struct RoomSceneConfig {
+  double width_m = 5.0;   // side wall to side wall (y), the laser on the centre line
+  double depth_m = 4.0;   // back wall to front wall (x)
+  double laser_to_back_wall_m = 0.3;  // the laser stands this far in front of the back wall
+  std::vector<SceneEllipse> ellipses;
+};
+
+// Parses "x,y,theta_deg,a,b" (the --ellipse flag). nullopt with `error` set on bad text.
+std::optional<SceneEllipse> parse_ellipse(std::string_view text, std::string* error = nullptr);
+// Loads a YAML scene: room: {width_m, depth_m, laser_to_back_wall_m}, ellipses: [{x_m, y_m,
+// theta_deg, a_m, b_m}, ...]. Throws std::runtime_error with file and key on bad input.
+RoomSceneConfig load_scene_file(const std::string& path);
+
+class RoomScene final : public RangeSource {
+ public:
+  explicit RoomScene(RoomSceneConfig config);
+  void fill(std::span<std::uint16_t> ranges_by_step, Nanos scan_start) override;
+  // Range of one ray in the laser frame, metres (+inf when nothing is hit).
+  double range_m(double angle_rad) const;
+  // What the sensor reports for a step: mm, or error code 0 beyond DMAX (A8: "possibly 22 m").
+  std::uint16_t step_range_mm(int step) const;
+  const RoomSceneConfig& config() const { return config_; }
+
+ private:
+  RoomSceneConfig config_;
+};
+
+struct UrgEmulatorConfig {
+  std::string link_path;
+  UrgModelConfig model;  // boot_time is set to the clock's now() at start-up
+  UrgFaults faults;
+  // Link faults, seconds after start(); negative = off.
+  double silence_after_s = -1.0, silence_for_s = 0.0;
+  double unplug_after_s = -1.0, replug_after_s = -1.0;  // replug: seconds after the unplug
+  // A USB-powered URG-04LX reboots when replugged: SCIP 1.1 again, timer from zero (A5).
+  bool power_cycle_on_replug = true;
+  bool record_output = false;  // keep every byte written to the pty (tests compare captures)
+  std::chrono::milliseconds poll{2};  // the loop's read timeout: bounds the added latency
+};
+
+class UrgEmulator {
+ public:
+  struct Stats {
+    UrgModel::Stats model;
+    std::uint64_t bytes_written = 0;
+    std::uint64_t bytes_read = 0;
+    std::uint64_t unplugs = 0, replugs = 0;
+    std::uint64_t boots = 0;
+    bool plugged = true;
+    bool silent = false;
+  };
+
+  // Creates the pty and its symlink at once (throws when that is impossible: refusing to start).
+  UrgEmulator(UrgEmulatorConfig config, RangeSource& scene, Clock& clock);
+  ~UrgEmulator();
+  UrgEmulator(const UrgEmulator&) = delete;
+  UrgEmulator& operator=(const UrgEmulator&) = delete;
+
+  void start();  // a thread running run()
+  void stop();
+  // The loop: until `stop` is true. Times for the scheduled faults count from the first call.
+  void run(const std::atomic<bool>& stop);
+
+  // Fault controls (any thread).
+  void unplug();
+  void replug();
+  void set_silent(bool silent);
+  void set_faults(const UrgFaults& faults);
+
+  Stats stats() const;
+  std::string sent_bytes() const;  // with record_output
+  const std::string& link_path() const { return config_.link_path; }
+  std::string slave_path() const;
+
+ private:
+  void boot(Nanos now);
+  void step(Nanos now, std::span<const char> input);
+
+  UrgEmulatorConfig config_;
+  RangeSource& scene_;
+  Clock& clock_;
+  mutable std::mutex mutex_;
+  serial::PtyDevice pty_;
+  std::unique_ptr<UrgModel> model_;
+  UrgFaults faults_;
+  bool silent_ = false;
+  Stats stats_;
+  std::string sent_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace eyecontact::scip
