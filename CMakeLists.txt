@@ -39,6 +39,11 @@ if(EYECONTACT_SANITIZE)
   target_compile_options(eyecontact_options INTERFACE
     -fsanitize=${EYECONTACT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(eyecontact_options INTERFACE -fsanitize=${EYECONTACT_SANITIZE})
+  if(EYECONTACT_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 warns that TSan does not model std::atomic_thread_fence, which Boost.Asio uses;
+    # the fences sit beside real atomics there, so the warning is noise, not a race.
+    target_compile_options(eyecontact_options INTERFACE -Wno-tsan)
+  endif()
 endif()
 
 include(cmake/EyecontactModule.cmake)

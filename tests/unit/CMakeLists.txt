@@ -1,3 +1,5 @@
 add_subdirectory(core)
 add_subdirectory(runtime)
 add_subdirectory(devices)
+add_subdirectory(behaviour)
+add_subdirectory(tracking)

@@ -372,14 +372,26 @@ bool PtuDriver::query_unit(PtuUnitInfo& info) {
 
 bool PtuDriver::read_position(bool retry) {
   const std::vector<Request> q{{Op::kPanPosition, {}}, {Op::kTiltPosition, {}}};
+  const Nanos asked_at = clock_.now();
   const Exchange ex = retry ? exchange_with_retry(q) : exchange(q);
   if (ex.outcome != Outcome::kOk) return false;
   const auto pan = to_i32(ex.replies[0].value);
   const auto tilt = to_i32(ex.replies[1].value);
   if (!pan || !tilt) return false;  // a `!` to a position query
+  if (connected_ && (parser_.counters().echo_lines != echo_lines_at_up_ ||
+                     ex.replies[0].text.find(' ') != std::string::npos ||
+                     ex.replies[1].text.find(' ') != std::string::npos)) {
+    // Echoed or verbose replies: the unit is back in its factory state (B3), i.e. it was power
+    // cycled or reset behind our back, and its limits may have changed (D46-16). Start over.
+    lose_link("the unit lost its settings (echo/verbose replies): power cycle or reset?");
+    return false;
+  }
   const Nanos now = clock_.now();
   if (have_sample_) {
-    const double dt_s = to_seconds(now - last_sample_at_);
+    // The unit took each sample somewhere between our question and its answer, so the most
+    // time that can lie between two samples is from the last question to this answer: a bound
+    // that a late-scheduled reader cannot turn into a false alarm.
+    const double dt_s = to_seconds(now - last_sample_asked_at_);
     const double max_pan = unit_.pan_upper_speed_pos_s * dt_s * kPlausibleSpeedFactor + kPlausibleSlackPos;
     const double max_tilt = unit_.tilt_upper_speed_pos_s * dt_s * kPlausibleSpeedFactor + kPlausibleSlackPos;
     if (std::abs(static_cast<double>(*pan) - pan_pos_) > max_pan ||
@@ -395,6 +407,7 @@ bool PtuDriver::read_position(bool retry) {
   tilt_pos_ = *tilt;
   have_sample_ = true;
   last_sample_at_ = now;
+  last_sample_asked_at_ = asked_at;
   const bool at_target = pan_pos_ == pan_target_pos_ && tilt_pos_ == tilt_target_pos_;
   if (at_target) target_pending_ = false;
   const bool starting = target_pending_ && now - move_started_ < kMoveStartGrace;
@@ -455,6 +468,7 @@ bool PtuDriver::bring_up_once() {
     return false;
   }
   connected_ = true;
+  echo_lines_at_up_ = parser_.counters().echo_lines;
   pan_target_pos_ = pan_pos_;
   tilt_target_pos_ = tilt_pos_;
   state_.connected = true;
@@ -726,6 +740,7 @@ bool PtuDriver::recalibrate() {
   tilt_speed_sent_.reset();
   have_sample_ = false;
   target_pending_ = false;
+  echo_lines_at_up_ = parser_.counters().echo_lines;
   return read_position(true);
 }
 

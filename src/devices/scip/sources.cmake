@@ -5,3 +5,7 @@ list(APPEND DEVICES_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/reply_parser.cpp
   ${CMAKE_CURRENT_LIST_DIR}/reply_encoder.cpp
   ${CMAKE_CURRENT_LIST_DIR}/urg_model.cpp)
+# The URG-04LX driver (host side, over a serial::Link) and the pty emulator shell around UrgModel.
+list(APPEND DEVICES_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/urg_driver.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/urg_emulator.cpp)

@@ -23,6 +23,8 @@ constexpr int kMaxBlocksBeforeQt = 3;
 constexpr int kModeProbeAttempts = 4;  // QT, [SCIP2.0 | TM2 | drain], QT, ...
 // The longest link read while streaming: bounds how late silence is noticed.
 constexpr milliseconds kMaxStreamRead{100};
+// How far the scans may put the offset before TM's (half a TM round trip, rounding to 1 ms).
+constexpr Nanos kTmTolerance = std::chrono::milliseconds(10);
 
 milliseconds ceil_ms(Nanos d) {
   if (d <= Nanos{0}) return milliseconds{0};
@@ -276,7 +278,8 @@ bool UrgDriver::send(const Request& r) {
 UrgDriver::Await UrgDriver::await_reply(std::string_view echo, int max_foreign) {
   const Nanos deadline = clock_.now() + config_.command_deadline;
   bool any_bytes = false;
-  int foreign = 0;
+  int& foreign = last_foreign_;
+  foreign = 0;
   for (;;) {
     while (next_reply()) {
       if (parser_.reply().echo() == echo) return Await::kGot;
@@ -342,6 +345,8 @@ bool UrgDriver::probe_mode() {
         set_error(fmt::format("{}: sensor keeps streaming; QT not answered", link_->describe()));
         continue;
       }
+      // Scan blocks before QT's reply: the sensor was still streaming and QT stopped it (A9).
+      if (last_foreign_ > 0) ++stats_.stream_stops;
       const Status st = parser_.reply().status();
       if (st.one_char) {
         // SCIP 1.1 (the URG-04LX's power-up mode, A5, Part C #1): switch to 2.0, then QT again.
@@ -363,7 +368,8 @@ bool UrgDriver::probe_mode() {
         continue;
       }
       if (st.ok()) {
-        if (rate != 0) logging::get("laser")->debug("{}: answers at {} bit/s", link_->describe(), rate);
+        if (rate != 0)
+          logging::get("laser")->debug("{}: answers at {} bit/s", link_->describe(), rate);
         return true;
       }
       set_error(fmt::format("{}: QT answered with status {}", link_->describe(), st.text()));
@@ -405,6 +411,7 @@ bool UrgDriver::start_up() {
 
   // TM0, TM1 × n, TM2 (A9): host − sensor offset from the sample with the shortest round trip.
   std::optional<Nanos> tm_offset;
+  std::uint32_t tm_raw_ms = 0;
   if (config_.calibrate_clock && config_.tm_samples > 0 &&
       command(Request::tm(0), "TM0")) {
     Nanos best_rtt = Nanos::max();
@@ -417,6 +424,7 @@ bool UrgDriver::start_up() {
       if (t1 - t0 < best_rtt) {
         best_rtt = t1 - t0;
         tm_offset = t0 + (t1 - t0) / 2 - milliseconds(*ms);
+        tm_raw_ms = *ms;
       }
     }
     if (!command(Request::tm(2), "TM2")) return false;
@@ -438,6 +446,9 @@ bool UrgDriver::start_up() {
   const Nanos period = duration_cast<Nanos>(std::chrono::duration<double>(60.0 / pp->scan_rpm));
   scan_end_delay_ = period * (p.end + 1) / pp->ares;
   mapper_.reset();
+  tm_offset_ = tm_offset;
+  tm_raw_ms_ = tm_raw_ms;
+  connection_scans_ = 0;
   {
     std::lock_guard lock(mutex_);
     params_ = std::move(pp);
@@ -459,7 +470,8 @@ bool UrgDriver::connect() {
     backoff_armed_ = true;
     last_logged_error_.clear();
     set_error({});
-    set_state(State::kStreaming, link_->describe());
+    set_state(State::kStreaming, fmt::format("{} {}, {}", params_ ? params_->model : "?",
+                                             version_ ? version_->serial : "?", stream_echo_));
     return true;
   }
   ++stats_.connect_failures;
@@ -469,7 +481,8 @@ bool UrgDriver::connect() {
   const std::string err = last_error();
   // Log a failure once per distinct reason (an unplugged sensor must not flood the log).
   if (err != last_logged_error_) {
-    logging::get("laser")->warn("connect failed: {}; retrying with backoff", err);
+    logging::get("laser")->warn("connect failed: {}{}", err,
+                                config_.reconnect ? "; retrying with backoff" : "");
     last_logged_error_ = err;
   }
   set_state(State::kDisconnected, err);
@@ -483,6 +496,9 @@ void UrgDriver::disconnect(std::string_view why, bool count_reconnect) {
   rx_begin_ = rx_end_ = 0;
   if (count_reconnect) ++stats_.reconnects;
   next_attempt_ = clock_.now() + backoff_;
+  // A connection that never delivered a scan does not count as working: keep backing off, so
+  // that a sensor which accepts MD and then only sends garbage cannot cause a storm (Part C #4).
+  if (backoff_armed_) backoff_ = std::min(backoff_ * 2, config_.backoff_max);
   set_error(std::string(why));
   set_state(State::kDisconnected, why);
 }
@@ -509,8 +525,30 @@ bool UrgDriver::handle_stream_reply(LaserScan& out) {
     logging::get("laser")->warn("{}: sensor clock jumped by > {} s; offset recalibrated",
                                 link_->describe(), to_seconds(config_.clock_mapping.max_jump));
   }
-  // A stamp can never be later than the bytes that carried it.
-  out.stamp = std::min(m.stamp, rx_time_);
+  // With a TM calibration the stamp is sensor time + TM's offset (good to half a TM round trip);
+  // the window minimum then only checks it: their difference is the fixed delay between the
+  // last step and the block's arrival, which must be small and non-negative (Part C #7). A
+  // calibration that fails the check is dropped for the window minimum (which carries that
+  // fixed delay in its stamps). Without TM the window minimum is the offset.
+  Nanos stamp = m.stamp;
+  if (++connection_scans_ == 1 && tm_offset_ && out.sensor_ms < tm_raw_ms_) {
+    *tm_offset_ += milliseconds(kTimerPeriodMs);  // the timer wrapped between TM1 and this scan
+  }
+  if (tm_offset_ && mapper_.offset()) {
+    const Nanos delay = *mapper_.offset() - *tm_offset_;
+    if (delay > -kTmTolerance && delay < config_.clock_mapping.max_jump) {
+      stamp = milliseconds(mapper_.unwrapped_ms()) + *tm_offset_;
+      stats_.clock_bias_us = duration_cast<std::chrono::microseconds>(delay).count();
+    } else {
+      ++stats_.clock_outliers;
+      logging::get("laser")->warn("{}: TM calibration disagrees with the scans by {:.3f} s; "
+                                  "using the scans alone",
+                                  link_->describe(), to_seconds(delay));
+      tm_offset_.reset();
+      stats_.clock_bias_us = 0;
+    }
+  }
+  out.stamp = std::min(stamp, rx_time_);
   out.seq = seq_++;
   stats_.last_receive_delay_us =
       duration_cast<std::chrono::microseconds>(rx_time_ - out.stamp).count();
@@ -581,7 +619,10 @@ void UrgDriver::close() {
   closed_ = true;
   if (capture_) std::fflush(capture_);
   if (capture_times_) std::fflush(capture_times_);
-  if (state_ != State::kDisconnected) set_state(State::kDisconnected, "closed");
+  if (state_ != State::kDisconnected) {
+    logging::get("laser")->info("{}: closed", link_->describe());
+    state_ = State::kDisconnected;
+  }
   publish_stats();
 }
 

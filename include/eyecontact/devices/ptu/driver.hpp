@@ -179,6 +179,7 @@ class PtuDriver final : public PanTiltUnit {
   Nanos backoff_{0};
   Nanos next_feedback_{0};
   Nanos last_sample_at_{0};
+  Nanos last_sample_asked_at_{0};
   bool have_sample_ = false;
   std::int32_t pan_pos_ = 0, tilt_pos_ = 0;
   std::int32_t pan_target_pos_ = 0, tilt_target_pos_ = 0;
@@ -187,6 +188,7 @@ class PtuDriver final : public PanTiltUnit {
   std::optional<std::int32_t> pan_speed_sent_, tilt_speed_sent_;
   std::vector<std::pair<char, std::int32_t>> logged_speed_clamps_;  // (axis, requested pos/s)
   bool reset_seen_ = false;
+  std::uint64_t echo_lines_at_up_ = 0;
 
   std::FILE* capture_ = nullptr;
   std::string capture_rx_line_;

@@ -81,7 +81,7 @@ struct UrgDriverConfig {
   // The MD request; start/end < 0 take AMIN/AMAX from PP. Default = MD0044072500000 (A5, A8).
   int start_step = -1;
   int end_step = -1;
-  int cluster = 1;
+  int cluster = 0;  // 00 behaves as 1 (A5)
   int scan_interval = 0;
   bool calibrate_clock = true;  // TM0, TM1 × tm_samples, TM2 (A9)
   int tm_samples = 5;
@@ -135,6 +135,9 @@ class UrgDriver final : public LaserSource {
     // host receive time − mapped stamp of the last scan: the revolution after step 0 plus the
     // transport (A7); what a consumer of the stamp "loses"
     std::int64_t last_receive_delay_us = 0;
+    // window-minimum offset − TM offset: the fixed delay between the last step and the block's
+    // arrival (sensor send time + transport floor); 0 without a usable TM calibration
+    std::int64_t clock_bias_us = 0;
     // start-up facts
     std::uint64_t scip11_switches = 0;
     std::uint64_t tm_mode_exits = 0;
@@ -205,6 +208,10 @@ class UrgDriver final : public LaserSource {
   SensorClockMapper mapper_;
   std::uint32_t seq_ = 0;
   std::string last_logged_error_;
+  std::optional<Nanos> tm_offset_;  // this connection's TM calibration
+  std::uint32_t tm_raw_ms_ = 0;     // the sensor time TM's offset refers to (wrap check)
+  int connection_scans_ = 0;
+  int last_foreign_ = 0;  // replies await_reply() skipped before returning
   bool closed_ = false;  // close() was called: read() does not reconnect until connect()
 
   std::FILE* capture_ = nullptr;

@@ -1,0 +1,82 @@
+#pragma once
+// Parameters of the BTM (paper §4.2 "Body Tracing Module"). A plain struct with defaults; the
+// config loader fills it (keys listed in tracking/README of issue 4). Lengths in metres, angles in
+// radians, times in seconds; degrees appear only where config meets people.
+
+#include <cstdint>
+
+#include "eyecontact/core/geometry.hpp"
+
+namespace eyecontact {
+
+struct BodyTrackerParams {
+  // --- laser ------------------------------------------------------------------------------
+  Pose2 laser_pose;                 // the laser in the room frame (SPEC "Geometry")
+  int laser_steps_per_rev = 1024;   // URG-04LX ARES (PROTOCOLS.md A8); driver reads PP
+  int laser_front_step = 384;       // URG-04LX AFRT (A8)
+  double laser_min_range_m = 0.020;  // DMIN: smaller values are error codes (A8)
+  double laser_max_range_m = 5.6;    // DMAX (A6)
+  double tracking_distance_m = 3.0;  // paper Table 1: "Tracking distance up to 3 meters"
+
+  // --- body model (paper §4.2: the body is an ellipse seen at shoulder height) ----------------
+  double shoulder_semi_axis_m = 0.23;  // a: half shoulder width of an adult
+  double depth_semi_axis_m = 0.12;     // b: half chest depth (front-back), along θ
+  int evaluation_points = 36;          // points on the contour; the visible ones are evaluated
+  // σ_d of α = exp(−d_max²/σ_d) (paper §4.2), in m². (3 cm)² keeps α ≈ 0.4 for the URG's ~1 cm
+  // noise plus the 1 cm distance-image cell, and still separates a fit from a 5 cm miss.
+  double sigma_d_m2 = 0.03 * 0.03;
+  // Not in the paper: an evaluation point whose ray returns this much nearer, from a point that
+  // belongs to another track, is occluded by that person and skipped: a body walking behind
+  // another one keeps its track. With fewer than 3 usable points d_max is at least
+  // occluded_point_distance_m, so hiding behind someone never scores better than a fair fit.
+  double occlusion_tolerance_m = 0.10;
+  double occluded_point_distance_m = 0.03;
+  // Refinement of the paper's sign test: points seen at grazing incidence (cos < this between the
+  // normal and the ray) are skipped too. Laser rays are sparse there (at 80° incidence the scan
+  // points are ~10 cm apart along the contour at 2 m), so d_max would measure the sampling, not
+  // the fit.
+  double min_incidence_cos = 0.25;
+
+  // --- distance image -----------------------------------------------------------------------
+  double cell_m = 0.01;            // 1 cm cells: below the URG's ±1 cm accuracy
+  double image_margin_m = 0.40;    // around the scan points; lookups outside saturate here
+
+  // --- particle filter ----------------------------------------------------------------------
+  int particles = 300;
+  double resample_ess_fraction = 0.5;   // systematic resampling when ESS < fraction·N
+  double velocity_damping_tau_s = 3.0;  // a seated / slowly walking person: v decays to 0
+  double accel_noise_m_s2 = 1.5;        // random acceleration (walking starts/stops)
+  double angular_accel_noise_rad_s2 = deg_to_rad(120.0);
+  double max_turn_rate_rad_s = deg_to_rad(120.0);  // bounded turn rate: no 180° jumps
+  double position_noise_m = 0.01;       // per step, on top of the velocity model
+  double angle_noise_rad = deg_to_rad(2.0);
+  double default_dt_s = 0.1;            // URG-04LX: 10 scans/s (A6) when stamps are missing
+  double max_dt_s = 0.5;
+  double birth_position_spread_m = 0.08;
+
+  // --- track management ---------------------------------------------------------------------
+  int max_tracks = 2;                  // paper Table 1: two people
+  double cluster_gap_m = 0.15;  // neighbours closer than this: one object (1 % noise at grazing incidence)
+  int cluster_min_points = 4;
+  double cluster_min_width_m = 0.08;   // a person's visible shoulder arc is 0.1..0.5 m wide
+  double cluster_max_width_m = 0.70;   // wider: a wall or furniture
+  // A person is a foreground object: at both ends of the cluster the scan must jump away (no
+  // return, or one this much farther). Rejects fragments of walls seen at grazing incidence.
+  double cluster_edge_jump_m = 0.20;
+  double explained_margin_m = 0.15;    // points within a + margin of a track belong to it
+  double candidate_match_m = 0.30;
+  int birth_scans = 3;                 // consistent scans before a track is born
+  int death_misses = 10;               // 1 s at 10 Hz without a fitting contour
+  double miss_alpha = 0.02;            // α of the estimate below which a scan is a miss
+  double min_separation_m = 0.30;      // two bodies cannot overlap: exclusion between tracks
+  double separation_sigma_m = 0.05;
+  double merge_distance_m = 0.15;      // two tracks this close for merge_scans: drop the younger
+  int merge_scans = 5;
+
+  // --- orientation (the ellipse cannot tell front from back) -----------------------------------
+  double hint_min_confidence = 0.5;    // head-yaw hints below this are ignored
+
+  std::uint64_t seed = 1;
+};
+
+}  // namespace eyecontact

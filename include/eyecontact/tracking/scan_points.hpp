@@ -1,0 +1,56 @@
+#pragma once
+// BTM step 1: a URG-04LX scan turned into points in the room frame (paper §4.2: "the distance data
+// ... mapped on the 2D image plane"). Fixed capacity, no allocation.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "eyecontact/core/observations.hpp"
+#include "eyecontact/tracking/body_tracker_params.hpp"
+
+namespace eyecontact {
+
+// Where the laser is and how its steps map to angles.
+struct LaserGeometry {
+  Pose2 pose;                 // room frame
+  int steps_per_rev = 1024;   // ARES (A8)
+  int front_step = 384;       // AFRT (A8)
+  double min_range_m = 0.020;
+  double max_range_m = 5.6;
+
+  static LaserGeometry from(const BodyTrackerParams& p);
+  double step_to_rad(int step) const;  // sensor frame, CCW from straight ahead
+  double rad_per_step() const;
+  // The step whose ray passes nearest to room point p (may be outside the scanned range).
+  int step_of(const Eigen::Vector2d& p_room) const;
+};
+
+struct ScanPoints {
+  // Points within the tracking distance, in step order (clustering relies on that order).
+  std::array<Eigen::Vector2d, LaserScan::kMaxSteps> room_m{};
+  std::array<std::uint16_t, LaserScan::kMaxSteps> step{};
+  std::size_t count = 0;
+  // Every valid return up to the laser's max range, per step (0 = no return or not scanned),
+  // for the occlusion test of the evaluation points.
+  std::array<float, LaserScan::kMaxSteps> range_by_step_m{};
+  // Index into room_m of each step's point, −1 when the step has none.
+  std::array<std::int16_t, LaserScan::kMaxSteps> index_by_step{};
+  int first_step = 0;
+  int last_step = -1;  // inclusive; last_step < first_step means an empty scan
+  std::size_t dropped_error_codes = 0;
+  std::size_t dropped_far = 0;  // beyond the max range or the tracking distance
+
+  double range_at(int s) const {
+    return s < first_step || s > last_step ? -1.0
+                                                 : static_cast<double>(range_by_step_m[s]);
+  }
+};
+
+// Drops error codes (< DMIN), returns beyond DMAX and beyond the tracking distance.
+void scan_to_points(const LaserScan& scan, const LaserGeometry& laser, double tracking_distance_m,
+                    ScanPoints& out);
+
+}  // namespace eyecontact

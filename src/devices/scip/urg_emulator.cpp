@@ -1,0 +1,288 @@
+#include "eyecontact/devices/scip/urg_emulator.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <stdexcept>
+
+#include "eyecontact/core/geometry.hpp"
+#include "eyecontact/core/logging.hpp"
+#include "eyecontact/devices/scip/urg04lx.hpp"
+
+namespace eyecontact::scip {
+
+namespace {
+
+constexpr double kMmPerM = 1000.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Smallest positive t with origin + t·dir on the ellipse, or +inf.
+double ray_ellipse(double dir_x, double dir_y, const SceneEllipse& e) {
+  const double c = std::cos(-e.theta_rad), s = std::sin(-e.theta_rad);
+  // The ray origin (the laser) and direction in the ellipse's own frame.
+  const double px = c * (-e.x_m) - s * (-e.y_m), py = s * (-e.x_m) + c * (-e.y_m);
+  const double dx = c * dir_x - s * dir_y, dy = s * dir_x + c * dir_y;
+  const double ia2 = 1.0 / (e.a_m * e.a_m), ib2 = 1.0 / (e.b_m * e.b_m);
+  const double qa = dx * dx * ia2 + dy * dy * ib2;
+  const double qb = 2.0 * (px * dx * ia2 + py * dy * ib2);
+  const double qc = px * px * ia2 + py * py * ib2 - 1.0;
+  const double disc = qb * qb - 4.0 * qa * qc;
+  if (disc < 0.0 || qa <= 0.0) return kInf;
+  const double r = std::sqrt(disc);
+  const double t0 = (-qb - r) / (2.0 * qa), t1 = (-qb + r) / (2.0 * qa);
+  if (t0 > 0.0) return t0;
+  if (t1 > 0.0) return t1;
+  return kInf;
+}
+
+double read_number(const YAML::Node& node, const char* key, double fallback,
+                   const std::string& where) {
+  const YAML::Node n = node[key];
+  if (!n) return fallback;
+  try {
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw std::runtime_error(where + ": '" + key + "' must be a number");
+  }
+}
+
+}  // namespace
+
+std::optional<SceneEllipse> parse_ellipse(std::string_view text, std::string* error) {
+  std::array<double, 5> v{};
+  std::size_t pos = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::size_t comma = text.find(',', pos);
+    const std::string field(text.substr(pos, comma == std::string_view::npos ? text.npos
+                                                                             : comma - pos));
+    char* end = nullptr;
+    v[i] = std::strtod(field.c_str(), &end);
+    const bool last = i + 1 == v.size();
+    if (field.empty() || end != field.c_str() + field.size() || !std::isfinite(v[i]) ||
+        (last != (comma == std::string_view::npos))) {
+      if (error) *error = "ellipse '" + std::string(text) + "': expected x_m,y_m,theta_deg,a_m,b_m";
+      return std::nullopt;
+    }
+    pos = comma + 1;
+  }
+  if (v[3] <= 0.0 || v[4] <= 0.0) {
+    if (error) *error = "ellipse '" + std::string(text) + "': semi-axes a_m, b_m must be > 0";
+    return std::nullopt;
+  }
+  return SceneEllipse{v[0], v[1], deg_to_rad(v[2]), v[3], v[4]};
+}
+
+RoomSceneConfig load_scene_file(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  RoomSceneConfig c;
+  if (const YAML::Node room = root["room"]) {
+    c.width_m = read_number(room, "width_m", c.width_m, path + ": room");
+    c.depth_m = read_number(room, "depth_m", c.depth_m, path + ": room");
+    c.laser_to_back_wall_m =
+        read_number(room, "laser_to_back_wall_m", c.laser_to_back_wall_m, path + ": room");
+  }
+  if (!(c.width_m > 0.0) || !(c.depth_m > c.laser_to_back_wall_m) ||
+      !(c.laser_to_back_wall_m >= 0.0))
+    throw std::runtime_error(path +
+                             ": room: need width_m > 0 and depth_m > laser_to_back_wall_m >= 0");
+  if (const YAML::Node list = root["ellipses"]) {
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string where = path + ": ellipses[" + std::to_string(i) + "]";
+      SceneEllipse e;
+      e.x_m = read_number(list[i], "x_m", e.x_m, where);
+      e.y_m = read_number(list[i], "y_m", e.y_m, where);
+      e.theta_rad = deg_to_rad(read_number(list[i], "theta_deg", 0.0, where));
+      e.a_m = read_number(list[i], "a_m", e.a_m, where);
+      e.b_m = read_number(list[i], "b_m", e.b_m, where);
+      if (!(e.a_m > 0.0) || !(e.b_m > 0.0))
+        throw std::runtime_error(where + ": a_m and b_m must be > 0");
+      c.ellipses.push_back(e);
+    }
+  }
+  return c;
+}
+
+RoomScene::RoomScene(RoomSceneConfig config) : config_(std::move(config)) {}
+
+double RoomScene::range_m(double angle_rad) const {
+  const double dx = std::cos(angle_rad), dy = std::sin(angle_rad);
+  const double x_min = -config_.laser_to_back_wall_m;
+  const double x_max = config_.depth_m - config_.laser_to_back_wall_m;
+  const double y_half = config_.width_m / 2.0;
+  double best = kInf;
+  if (dx > 0.0) best = std::min(best, x_max / dx);
+  if (dx < 0.0) best = std::min(best, x_min / dx);
+  if (dy > 0.0) best = std::min(best, y_half / dy);
+  if (dy < 0.0) best = std::min(best, -y_half / dy);
+  for (const SceneEllipse& e : config_.ellipses) best = std::min(best, ray_ellipse(dx, dy, e));
+  return best;
+}
+
+std::uint16_t RoomScene::step_range_mm(int step) const {
+  const double r_mm = range_m(urg04lx_step_to_rad(step)) * kMmPerM;
+  if (!(r_mm <= kUrg04lxDmaxMm)) return 0;  // beyond DMAX: code 0, "possibly at 22 m" (A8)
+  if (r_mm < kUrg04lxDminMm) return kUrg04lxDminMm;
+  return static_cast<std::uint16_t>(std::lround(r_mm));
+}
+
+void RoomScene::fill(std::span<std::uint16_t> ranges_by_step, Nanos /*scan_start*/) {
+  for (std::size_t s = 0; s < ranges_by_step.size(); ++s) {
+    ranges_by_step[s] = step_range_mm(static_cast<int>(s));
+  }
+}
+
+// ----- UrgEmulator --------------------------------------------------------------------------
+
+UrgEmulator::UrgEmulator(UrgEmulatorConfig config, RangeSource& scene, Clock& clock)
+    : config_(std::move(config)), scene_(scene), clock_(clock), pty_(config_.link_path) {
+  faults_ = config_.faults;
+  boot(clock_.now());
+}
+
+UrgEmulator::~UrgEmulator() { stop(); }
+
+void UrgEmulator::boot(Nanos now) {
+  UrgModelConfig mc = config_.model;
+  mc.boot_time = now;
+  mc.seed = config_.model.seed + stats_.boots;  // a reboot does not replay the same faults
+  if (stats_.boots > 0) mc.boot_timer_ms = 0;   // the timer starts from zero on power-up (A5)
+  model_ = std::make_unique<UrgModel>(mc, scene_);
+  model_->faults() = faults_;
+  model_->faults().silent = silent_;
+  ++stats_.boots;
+}
+
+void UrgEmulator::start() {
+  if (thread_.joinable()) return;
+  stop_ = false;
+  thread_ = std::thread([this] { run(stop_); });
+}
+
+void UrgEmulator::stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+void UrgEmulator::unplug() {
+  std::lock_guard lock(mutex_);
+  if (!pty_.plugged()) return;
+  pty_.unplug();
+  ++stats_.unplugs;
+  logging::get("laser")->info("emulator: unplugged {}", config_.link_path);
+}
+
+void UrgEmulator::replug() {
+  std::lock_guard lock(mutex_);
+  if (pty_.plugged()) return;
+  pty_.replug();
+  ++stats_.replugs;
+  if (config_.power_cycle_on_replug) boot(clock_.now());
+  logging::get("laser")->info("emulator: replugged {} ({})", config_.link_path,
+                              pty_.slave_path());
+}
+
+void UrgEmulator::set_silent(bool silent) {
+  std::lock_guard lock(mutex_);
+  silent_ = silent;
+  model_->faults().silent = silent;
+}
+
+void UrgEmulator::set_faults(const UrgFaults& faults) {
+  std::lock_guard lock(mutex_);
+  faults_ = faults;
+  model_->faults() = faults;
+  model_->faults().silent = silent_;
+}
+
+UrgEmulator::Stats UrgEmulator::stats() const {
+  std::lock_guard lock(mutex_);
+  Stats s = stats_;
+  s.model = model_->stats();
+  s.plugged = pty_.plugged();
+  s.silent = silent_;
+  return s;
+}
+
+std::string UrgEmulator::sent_bytes() const {
+  std::lock_guard lock(mutex_);
+  return sent_;
+}
+
+std::string UrgEmulator::slave_path() const {
+  std::lock_guard lock(mutex_);
+  return pty_.slave_path();
+}
+
+void UrgEmulator::step(Nanos now, std::span<const char> input) {
+  std::lock_guard lock(mutex_);
+  if (!input.empty()) {
+    stats_.bytes_read += input.size();
+    model_->receive(input, now);
+  } else {
+    model_->advance(now);
+  }
+  const std::string out = model_->take_output();
+  if (out.empty()) return;
+  // A host that stopped reading must not block the emulator: give up after a while and drop
+  // the rest, as the sensor's own buffer would.
+  const std::size_t n = pty_.write(out, std::chrono::milliseconds(200));
+  stats_.bytes_written += n;
+  if (config_.record_output) sent_.append(out.data(), n);
+}
+
+void UrgEmulator::run(const std::atomic<bool>& stop) {
+  const Nanos t0 = clock_.now();
+  const auto at = [&](double s) { return t0 + from_seconds(s); };
+  bool silence_begun = false, silence_over = false, unplugged = false, replugged = false;
+  Nanos unplug_time{0};
+  std::array<char, 1024> buf{};
+  while (!stop.load(std::memory_order_relaxed)) {
+    const Nanos now = clock_.now();
+    // Scheduled link faults (A10: silence, device-node removal).
+    if (config_.silence_after_s >= 0.0 && !silence_begun && now >= at(config_.silence_after_s)) {
+      silence_begun = true;
+      set_silent(true);
+      logging::get("laser")->info("emulator: silent for {} s", config_.silence_for_s);
+    }
+    if (silence_begun && !silence_over &&
+        now >= at(config_.silence_after_s + config_.silence_for_s)) {
+      silence_over = true;
+      set_silent(false);
+      logging::get("laser")->info("emulator: talking again");
+    }
+    if (config_.unplug_after_s >= 0.0 && !unplugged && now >= at(config_.unplug_after_s)) {
+      unplugged = true;
+      unplug_time = now;
+      unplug();
+    }
+    if (unplugged && !replugged && config_.replug_after_s >= 0.0 &&
+        now >= unplug_time + from_seconds(config_.replug_after_s)) {
+      replugged = true;
+      replug();
+    }
+    std::size_t n = 0;
+    {
+      // The pty is replaced by replug() under the mutex; read it under the mutex too, with a
+      // short timeout, so the two never overlap.
+      std::unique_lock lock(mutex_);
+      if (pty_.plugged()) {
+        n = pty_.read(buf, std::chrono::milliseconds(0));
+      }
+    }
+    if (n == 0) {
+      // Nothing waiting: sleep one poll period on the clock, then let due scans out.
+      clock_.sleep_until(clock_.now() + config_.poll);
+    }
+    step(clock_.now(), std::span<const char>(buf.data(), n));
+  }
+}
+
+}  // namespace eyecontact::scip
