@@ -48,6 +48,31 @@ frames:                   # device poses in the room frame: x forward from the l
   robot_head_height_m: 1.2
   forehead_camera: {x_m: 0.0, y_m: 0.0, yaw_deg: 0}  # relative to the head's pan frame
 
+devices:                  # the serial devices; with --sim the daemon makes emulators instead
+  laser:
+    port: /dev/eyecontact-laser   # absolute path, none (disabled), or tcp:HOST:PORT (Ethernet)
+    baud: 115200                  # 1200 … 921600 (USB models ignore it; RS-232 default 19200)
+  ptu:
+    port: /dev/eyecontact-ptu     # absolute path or none
+    baud: 9600                    # 1200 … 921600: the PTU-D46 factory rate is 9600
+  capture: true           # keep laser.scip (the exact bytes the laser sent) and ptu.log
+
+body:                     # body tracking (BTM, paper §4.2): ellipse model + particle filter
+  tracking_distance_m: 3.0      # 0.5 … 5.6: scan points farther away are ignored (paper: 3 m)
+  shoulder_semi_axis_m: 0.23    # 0.1 … 0.5: half the shoulder width of an adult
+  depth_semi_axis_m: 0.12       # 0.05 … 0.4: half the chest depth
+  sigma_d_m: 0.03               # 0.005 … 0.5: likelihood alpha = exp(-d_max^2 / sigma_d_m^2)
+  particles: 300                # 20 … 10000 per tracked person
+  max_tracks: 2                 # 1 … 2 (paper Table 1: two people)
+  birth_scans: 3                # 1 … 100 consistent scans before a track is born
+  death_misses: 10              # 1 … 1000 missed scans before it ends (10 = 1 s at 10 Hz)
+  max_turn_rate_deg_s: 120      # 1 … 720: bodies turn no faster (keeps front and back apart)
+
 sim:                      # used only with --sim
   seed: 1                 # 0 … 2^63-1: the same seed gives the same session
   situation: NPFOV        # CFOV | NPFOV | FPFOV | OFOV: what the virtual participant attends to
+  person: {x_m: 1.2, y_m: 0.0, yaw_deg: 180}   # the seated person the laser emulator sees
+                                               # (until the virtual participant moves them)
+  room_depth_m: 4.0       # 1 … 20: the emulated room's walls, along x
+  room_width_m: 5.0       # 1 … 20: along y, centred on the laser
+  homing_s: 0.5           # 0 … 60: the PTU emulator's power-up homing time

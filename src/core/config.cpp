@@ -108,6 +108,18 @@ namespace {
 
 std::string check_log_levels(std::string_view s) { return logging::check_levels(s); }
 
+std::string check_port(std::string_view s) {
+  if (s == "none" || s.front() == '/') return {};
+  if (s.rfind("tcp:", 0) == 0) {
+    const auto colon = s.rfind(':');
+    if (colon > 4 && colon + 1 < s.size() &&
+        s.substr(colon + 1).find_first_not_of("0123456789") == std::string_view::npos)
+      return {};
+    return "allowed: tcp:HOST:PORT with a numeric port";
+  }
+  return "allowed: an absolute device path, none, or tcp:HOST:PORT";
+}
+
 template <class V>
 void pose2(V& v, const char* key, Pose2& p, const char* doc) {
   v.section(key, doc, [&] {
@@ -166,11 +178,43 @@ void describe(V& v, Config& c) {
     pose2(v, "forehead_camera", c.frames.forehead_camera,
           "forehead camera relative to the head's pan frame");
   });
+  v.section("devices", "the serial devices (a port of none disables the device)", [&] {
+    auto device = [&](const char* key, DeviceConfig& d, const char* doc) {
+      v.section(key, doc, [&] {
+        v.text("port", d.port, "device path, none, or tcp:HOST:PORT (laser only)",
+               check_port);
+        v.integer("baud", d.baud, 1200, 921600, "bit rate of the serial line");
+      });
+    };
+    device("laser", c.devices.laser, "Hokuyo URG-04LX (SCIP 2.0)");
+    device("ptu", c.devices.ptu, "Directed Perception PTU-D46");
+    v.boolean("capture", c.devices.capture, "keep laser.scip and ptu.log in the session folder");
+  });
+  v.section("body", "body tracking (BTM, paper §4.2)", [&] {
+    v.number("tracking_distance_m", c.body.tracking_distance_m, 0.5, 5.6, "m",
+             "scan points farther from the laser are ignored");
+    v.number("shoulder_semi_axis_m", c.body.shoulder_semi_axis_m, 0.1, 0.5, "m",
+             "ellipse half-width across the shoulders");
+    v.number("depth_semi_axis_m", c.body.depth_semi_axis_m, 0.05, 0.4, "m",
+             "ellipse half-depth, front to back");
+    v.number("sigma_d_m", c.body.sigma_d_m, 0.005, 0.5, "m",
+             "likelihood width: alpha = exp(-d_max^2 / sigma_d_m^2)");
+    v.integer("particles", c.body.particles, 20, 10000, "particles per tracked person");
+    v.integer("max_tracks", c.body.max_tracks, 1, 2, "people tracked at once");
+    v.integer("birth_scans", c.body.birth_scans, 1, 100, "consistent scans before a new track");
+    v.integer("death_misses", c.body.death_misses, 1, 1000, "missed scans before a track ends");
+    v.angle_deg("max_turn_rate_deg_s", c.body.max_turn_rate_rad_s, 1.0, 720.0,
+                "bounded turn rate of a body (deg/s)");
+  });
   v.section("sim", "simulation (--sim) only", [&] {
     v.integer("seed", c.sim.seed, std::uint64_t{0}, std::uint64_t{std::numeric_limits<std::int64_t>::max()},
               "random seed: the same seed gives the same session");
     v.choice("situation", c.sim.situation, kScriptedSituations,
              "painting group the virtual participant attends to");
+    pose2(v, "person", c.sim.person, "the seated person the laser emulator sees (room frame)");
+    v.number("room_depth_m", c.sim.room_depth_m, 1.0, 20.0, "m", "emulated room, along x");
+    v.number("room_width_m", c.sim.room_width_m, 1.0, 20.0, "m", "emulated room, along y");
+    v.number("homing_s", c.sim.homing_s, 0.0, 60.0, "s", "PTU emulator power-up homing time");
   });
 }
 

@@ -68,9 +68,39 @@ struct FramesConfig {
   Pose2 forehead_camera{0.0, 0.0, 0.0};     // relative to the robot head's pan frame
 };
 
+// The serial devices. A port of "none" disables the device (its thread idles; nothing is faked).
+struct DeviceConfig {
+  std::string port;
+  int baud = 0;
+};
+struct DevicesConfig {
+  DeviceConfig laser{"/dev/eyecontact-laser", 115200};  // URG-04LX; "tcp:HOST:PORT" for Ethernet
+  DeviceConfig ptu{"/dev/eyecontact-ptu", 9600};        // PTU-D46 factory rate (PROTOCOLS B1)
+  bool capture = true;  // laser.scip and ptu.log in the session folder
+};
+
+// BTM (paper §4.2): the ellipse body model and the particle filter. The rest of the tracker's
+// parameters keep their defaults (include/eyecontact/tracking/body_tracker_params.hpp).
+struct BodyConfig {
+  double tracking_distance_m = 3.0;     // paper Table 1
+  double shoulder_semi_axis_m = 0.23;   // half shoulder width of an adult
+  double depth_semi_axis_m = 0.12;      // half chest depth
+  double sigma_d_m = 0.03;              // α = exp(−d_max²/σ_d), σ_d = sigma_d_m²
+  int particles = 300;
+  int max_tracks = 2;                   // paper Table 1: two people
+  int birth_scans = 3;
+  int death_misses = 10;
+  double max_turn_rate_rad_s = deg_to_rad(120.0);
+};
+
 struct SimConfig {
   std::uint64_t seed = 1;
   Situation situation = Situation::NPFOV;  // which painting group the participant attends to
+  // Until the virtual participant lands: the seated person the laser emulator sees.
+  Pose2 person{1.2, 0.0, kPi};
+  double room_depth_m = 4.0;  // walls of the emulated room, centred on the laser's y
+  double room_width_m = 5.0;
+  double homing_s = 0.5;      // PTU emulator power-up homing time
 };
 
 struct Config {
@@ -80,6 +110,8 @@ struct Config {
   RecordConfig record;
   LoggingConfig logging;
   FramesConfig frames;
+  DevicesConfig devices;
+  BodyConfig body;
   SimConfig sim;
 };
 

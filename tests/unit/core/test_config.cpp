@@ -150,6 +150,34 @@ TEST(Config, ShippedConfigFilesAreValid) {
   EXPECT_NO_THROW(parse_config(std::string(embedded::kSimYaml), "sim"));
 }
 
+TEST(Config, DevicePortsArePathsNoneOrTcp) {
+  const Config ok = parse_config(
+      "devices:\n  laser: {port: 'tcp:192.168.0.10:10940'}\n  ptu: {port: none, baud: 38400}\n",
+      "t.yaml");
+  EXPECT_EQ(ok.devices.laser.port, "tcp:192.168.0.10:10940");
+  EXPECT_EQ(ok.devices.ptu.port, "none");
+  EXPECT_EQ(ok.devices.ptu.baud, 38400);
+  const auto e = parse_error("devices:\n  laser:\n    port: ttyACM0\n  ptu:\n    port: 'tcp:host:x'\n");
+  ASSERT_EQ(e.issues().size(), 2u) << e.what();
+  EXPECT_EQ(e.issues()[0].key, "devices.laser.port");
+  EXPECT_EQ(e.issues()[0].line, 3);
+  EXPECT_NE(e.issues()[0].message.find("absolute device path"), std::string::npos);
+  EXPECT_EQ(e.issues()[1].key, "devices.ptu.port");
+}
+
+TEST(Config, BodyAndSimSections) {
+  const Config c = parse_config(
+      "body:\n  particles: 500\n  max_turn_rate_deg_s: 90\nsim:\n  person: {x_m: 2, y_m: 0.5, "
+      "yaw_deg: -90}\n",
+      "t.yaml");
+  EXPECT_EQ(c.body.particles, 500);
+  EXPECT_NEAR(c.body.max_turn_rate_rad_s, kPi / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(c.sim.person.x_m, 2.0);
+  EXPECT_NEAR(c.sim.person.yaw_rad, -kPi / 2, 1e-12);
+  const auto e = parse_error("body:\n  max_tracks: 3\n");
+  EXPECT_NE(e.issues()[0].message.find("1 … 2"), std::string::npos) << e.what();
+}
+
 TEST(Config, NamesRoundTrip) {
   for (auto c : {Condition::M1, Condition::M2, Condition::M3, Condition::M4})
     EXPECT_EQ(parse_condition(to_string(c)), c);
