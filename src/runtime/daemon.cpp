@@ -14,6 +14,7 @@
 #include "eyecontact/core/sha256.hpp"
 #include "eyecontact/core/version.hpp"
 #include "eyecontact/runtime/daemon_tick.hpp"
+#include "eyecontact/runtime/devices.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
 #include "eyecontact/runtime/realtime.hpp"
 #include "eyecontact/runtime/session.hpp"
@@ -190,11 +191,28 @@ int run_daemon(const DaemonOptions& o) {
   // 5. Threads. Devices and trackers plug in here as later modules land; until then each
   //    thread runs and idles on empty input.
   install_stop_signals();
-  Pipeline pipeline(cfg.queues, Components{}, session_clock);
+  // Devices run on the steady clock: serial lines and emulators live in real time. The fast
+  // lockstep simulation has no devices yet (the virtual participant and in-process device models
+  // come with the simulation issue): its loop ticks over empty inputs.
+  std::unique_ptr<Devices> devices;
+  if (!fast) {
+    try {
+      devices = std::make_unique<Devices>(cfg, o.sim, folder, steady);
+    } catch (const std::exception& e) {
+      log->critical("cannot set up the devices: {}", e.what());
+      records->stop();
+      logging::shutdown();
+      std::cerr << "eyecontactd: cannot set up the devices: " << e.what() << "\n";
+      return kExitCantCreate;
+    }
+  }
+  Pipeline pipeline(cfg.queues, devices ? devices->components() : Components{}, session_clock,
+                    records.get(), origin);
   if (!fast) pipeline.start_threads();
   log->info("session {} ({}, {}{}), folder {}", session_id, to_string(info.condition),
             o.sim ? "simulation" : "robot", fast ? ", fast lockstep" : "", folder.string());
-  log->info("no devices are wired into this build yet: the loop ticks over empty inputs");
+  if (devices) log->info("devices: {}", devices->describe());
+  else log->info("fast lockstep: no devices are wired yet; the loop ticks over empty inputs");
 
   // 6. Real time for the loop thread (after the workers are started: they must not inherit it).
   const RealtimeResult rt = request_realtime(cfg.loop.realtime_priority, cfg.loop.lock_memory);
@@ -224,8 +242,19 @@ int run_daemon(const DaemonOptions& o) {
   notifier.stopping();
   const Nanos end = session_clock.now();
 
-  // 8. Orderly shutdown: threads, then the closing record, then the writer.
+  // 8. Orderly shutdown: the head goes home, threads stop, then the closing record, the writer.
+  if (devices && pipeline.threaded()) {
+    PtuCommand home;
+    home.kind = PtuCommand::Kind::kHome;
+    if (pipeline.channels().ptu_commands.try_push(home)) {
+      pipeline.channels().ptu_bell.ring();
+      // Give the PTU thread a moment to send it (it is one short line).
+      for (int i = 0; i < 20 && pipeline.channels().ptu_commands.size_approx() > 0; ++i)
+        steady.sleep_until(steady.now() + 10ms);
+    }
+  }
   pipeline.stop_threads();
+  devices.reset();  // drivers close their links (QT to the laser), emulators go away
   const LoopStats& ls = loop.stats();
   const Channels& ch = pipeline.channels();
   {

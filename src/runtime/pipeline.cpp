@@ -3,6 +3,7 @@
 #include <exception>
 
 #include "eyecontact/core/logging.hpp"
+#include "eyecontact/core/record.hpp"
 #include "eyecontact/runtime/realtime.hpp"
 
 namespace eyecontact {
@@ -41,25 +42,48 @@ class LaserCaptureStage final : public Stage {
 
 class ParticleFilterStage final : public Stage {
  public:
-  ParticleFilterStage(Channels& ch, BodyTracker* t) : ch_(ch), tracker_(t) {}
+  ParticleFilterStage(Channels& ch, BodyTracker* t, RecordSink* records, Nanos origin)
+      : ch_(ch), tracker_(t), records_(records), origin_(origin) {}
   std::string_view name() const override { return "particle-filter"; }
   Doorbell& bell() override { return ch_.particle_filter_bell; }
-  std::size_t step(Nanos) override {
+  std::size_t step(Nanos now) override {
     std::size_t n = 0;
     while (ch_.scans.try_pop(scan_)) {
       ++n;
       if (!tracker_) continue;  // scans without a tracker are consumed, not left to pile up
       tracker_->update(scan_, bodies_);
+      if (bodies_.stamp.count() == 0) bodies_.stamp = scan_.stamp;
       ch_.bodies.publish(bodies_);
       ch_.bodies_to_srm.try_push(bodies_);
       ch_.srm_bell.ring();
+      write_records(now);
     }
     return n;
   }
 
  private:
+  // One `body` record per tracked person per scan (SPEC: room frame, distance from the laser).
+  void write_records(Nanos now) {
+    if (!records_) return;
+    const Nanos stamp = scan_.stamp.count() != 0 ? scan_.stamp : now;
+    for (std::size_t i = 0; i < bodies_.count; ++i) {
+      const BodyEstimate& b = bodies_.bodies[i];
+      Record r(to_seconds(stamp - origin_), "body");
+      r.field("id", std::uint64_t{b.id})
+          .field("x", b.pose.x_m, 3)
+          .field("y", b.pose.y_m, 3)
+          .field("theta_deg", rad_to_deg(b.pose.yaw_rad), 1)
+          .field("distance", b.distance_m, 3)
+          .field("confidence", b.confidence, 3)
+          .field("target", i == 0);
+      records_->submit(r);
+    }
+  }
+
   Channels& ch_;
   BodyTracker* tracker_;
+  RecordSink* records_;
+  Nanos origin_;
   LaserScan scan_;
   BodySet bodies_;
 };
@@ -184,12 +208,14 @@ void Worker::run() {
   }
 }
 
-Pipeline::Pipeline(const QueueConfig& queues, Components components, const Clock& clock)
+Pipeline::Pipeline(const QueueConfig& queues, Components components, const Clock& clock,
+                   RecordSink* records, Nanos origin)
     : channels_(queues), components_(components), clock_(clock) {
   // Data-flow order: sources first, so that lockstep mode moves a scan through in one tick.
   stages_[0] = std::make_unique<LaserCaptureStage>(channels_, components_.laser);
   stages_[1] = std::make_unique<CameraCaptureStage>(channels_, components_.head);
-  stages_[2] = std::make_unique<ParticleFilterStage>(channels_, components_.body_tracker);
+  stages_[2] = std::make_unique<ParticleFilterStage>(channels_, components_.body_tracker, records,
+                                                     origin);
   stages_[3] = std::make_unique<SrmStage>(channels_, components_.srm);
   stages_[4] = std::make_unique<PtuDriverStage>(channels_, components_.ptu);
 }

@@ -26,3 +26,8 @@ if(SYSTEMD_ANALYZE)
   set_tests_properties(systemd_unit_verifies systemd_unit_check_rejects_typo
                        systemd_unit_check_rejects_unhardened PROPERTIES LABELS unit)
 endif()
+
+# `eyecontact track` over raw URG-04LX captures made by the sensor model.
+eyecontact_test(test_track SOURCES test_track.cpp DEPENDS eyecontact::devices eyecontact::tracking nlohmann_json::nlohmann_json LABELS integration)
+target_compile_definitions(test_track PRIVATE EYECONTACT_PATH="$<TARGET_FILE:eyecontact>")
+add_dependencies(test_track eyecontact)

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -225,6 +226,45 @@ TEST(Daemon, LogLevelsComeFromTheFlagOrSpdlogLevel) {
   const std::string c = log_of({"--log-level", "warn,core=info"}, {}, "c");
   EXPECT_NE(c.find("[core]"), std::string::npos);
   EXPECT_EQ(c.find("[loop]"), std::string::npos);  // loop's info lines are below warn
+}
+
+TEST(Daemon, SimulationTalksToEmulatedDevicesOverPtysAndTracksThePerson) {
+  // A person placed by the config: the emulated URG-04LX sees them, the driver parses real SCIP
+  // frames, the particle filter finds them; the PTU driver brings up the emulated PTU-D46.
+  test_support::TempDir dir;
+  const std::string cfg = dir.path() + "/sim.yaml";
+  std::ofstream(cfg) << "session: {log_dir: " << dir.path() << "}\n"
+                     << "sim:\n  person: {x_m: 1.6, y_m: 0.4, yaw_deg: 150}\n  homing_s: 0.2\n";
+  Process p(kDaemon, {"--sim", "--config", cfg, "--duration", "5", "--session", "dev"});
+  ASSERT_EQ(p.wait_exit(30s), 0) << p.err();
+  const fs::path folder = fs::path(dir.path()) / "dev";
+  const auto events = read_events(folder / "events.jsonl");
+  int bodies = 0, near = 0, ptu = 0;
+  for (const auto& e : events) {
+    if (e["type"] == "body") {
+      ++bodies;
+      const double dx = e["x"].get<double>() - 1.6, dy = e["y"].get<double>() - 0.4;
+      double dth = std::fmod(e["theta_deg"].get<double>() - 150.0 + 540.0, 360.0) - 180.0;
+      if (std::hypot(dx, dy) < 0.05 && std::abs(dth) < 15.0) ++near;
+      EXPECT_NEAR(e["distance"].get<double>(), std::hypot(1.6, 0.4), 0.1);
+    }
+    if (e["type"] == "ptu") ++ptu;
+  }
+  EXPECT_GE(bodies, 20);          // 10 scans/s for ~4 s after bring-up
+  EXPECT_GE(near, bodies * 9 / 10) << near << " of " << bodies;
+  EXPECT_GE(ptu, 3);               // idle feedback at 2 Hz
+  // The raw captures are there: the exact bytes the laser sent, the PTU dialogue both ways,
+  // ending with the head sent home.
+  std::ifstream scip(folder / "laser.scip", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(scip)), std::istreambuf_iterator<char>());
+  EXPECT_GT(bytes.size(), 20000u);
+  EXPECT_NE(bytes.find("MD0044072500000\n99b\n"), std::string::npos);
+  std::ifstream ptu_log(folder / "ptu.log");
+  const std::string dialogue((std::istreambuf_iterator<char>(ptu_log)),
+                             std::istreambuf_iterator<char>());
+  EXPECT_NE(dialogue.find(" pr tr pn px tn tx pl pu tl tu"), std::string::npos);  // queried
+  EXPECT_NE(dialogue.find("> pp0 tp0"), std::string::npos) << dialogue.substr(dialogue.size() - 300);
+  EXPECT_FALSE(fs::exists(folder / "laser.pty"));  // emulators remove their links on exit
 }
 
 TEST(Daemon, FastSimulationIsDeterministicForASeed) {

@@ -66,8 +66,8 @@ class Process {
       const pid_t r = waitpid(pid_, &status, WNOHANG);
       if (r == pid_) {
         exited_ = true;
-        pump(0);
-        pump(0);
+        while (pump(0)) {
+        }  // everything the child wrote before it exited, to end of file
         if (WIFEXITED(status)) return WEXITSTATUS(status);
         if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
         return -1;
@@ -79,16 +79,22 @@ class Process {
   const std::string& err() const { return err_; }
 
  private:
-  void pump(int timeout_ms) {
+  // Reads what is available; true when anything was read.
+  bool pump(int timeout_ms) {
     pollfd p[2] = {{out_fd_, POLLIN, 0}, {err_fd_, POLLIN, 0}};
-    if (poll(p, 2, timeout_ms) <= 0) return;
-    char buf[4096];
+    if (poll(p, 2, timeout_ms) <= 0) return false;
+    char buf[65536];
+    bool got = false;
     for (int i = 0; i < 2; ++i) {
       if (p[i].revents & (POLLIN | POLLHUP)) {
         const ssize_t n = read(p[i].fd, buf, sizeof buf);
-        if (n > 0) (i == 0 ? out_ : err_).append(buf, static_cast<std::size_t>(n));
+        if (n > 0) {
+          (i == 0 ? out_ : err_).append(buf, static_cast<std::size_t>(n));
+          got = true;
+        }
       }
     }
+    return got;
   }
   pid_t pid_ = -1;
   int out_fd_ = -1, err_fd_ = -1;

@@ -26,6 +26,7 @@
 #include "eyecontact/core/doorbell.hpp"
 #include "eyecontact/core/latest_box.hpp"
 #include "eyecontact/core/observations.hpp"
+#include "eyecontact/core/record_sink.hpp"
 #include "eyecontact/core/spsc_queue.hpp"
 #include "eyecontact/devices/laser_source.hpp"
 #include "eyecontact/devices/pan_tilt.hpp"
@@ -98,7 +99,10 @@ struct Components {
 
 class Pipeline {
  public:
-  Pipeline(const QueueConfig& queues, Components components, const Clock& clock);
+  // `records` (optional) receives the records the stages write (`body` from the particle
+  // filter), stamped relative to `origin` on the session clock.
+  Pipeline(const QueueConfig& queues, Components components, const Clock& clock,
+           RecordSink* records = nullptr, Nanos origin = Nanos{0});
   ~Pipeline();
 
   Channels& channels() { return channels_; }

@@ -1,0 +1,51 @@
+#pragma once
+// The daemon's devices: the URG-04LX and PTU-D46 drivers on the configured ports and, with --sim,
+// their emulators on pseudo-terminals in the session folder (laser.pty, ptu.pty), so that the
+// daemon talks real SCIP 2.0 and PTU-D46 bytes in simulation too. Also the body tracker (BTM)
+// the particle-filter thread runs. Owns everything; the pipeline borrows raw pointers.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "eyecontact/core/clock.hpp"
+#include "eyecontact/core/config.hpp"
+#include "eyecontact/runtime/pipeline.hpp"
+
+namespace eyecontact {
+
+namespace scip {
+class RoomScene;
+class UrgEmulator;
+class UrgDriver;
+}  // namespace scip
+namespace ptu {
+class PtuEmulator;
+class PtuDriver;
+}  // namespace ptu
+class EllipseBodyTracker;
+
+class Devices {
+ public:
+  // sim: start the emulators first. Throws std::runtime_error when an emulator cannot be made.
+  Devices(const Config& config, bool sim, const std::filesystem::path& session_folder,
+          Clock& device_clock);
+  ~Devices();
+  Devices(const Devices&) = delete;
+  Devices& operator=(const Devices&) = delete;
+
+  Components components() const;
+  // One line for the operator log: what is wired to what.
+  std::string describe() const;
+
+ private:
+  std::unique_ptr<scip::RoomScene> scene_;
+  std::unique_ptr<scip::UrgEmulator> laser_emulator_;
+  std::unique_ptr<ptu::PtuEmulator> ptu_emulator_;
+  std::unique_ptr<scip::UrgDriver> laser_;
+  std::unique_ptr<ptu::PtuDriver> ptu_;
+  std::unique_ptr<EllipseBodyTracker> tracker_;
+  std::string laser_port_, ptu_port_;
+};
+
+}  // namespace eyecontact

@@ -1,0 +1,113 @@
+#include "eyecontact/runtime/devices.hpp"
+
+#include <fmt/format.h>
+
+#include "eyecontact/devices/ptu/driver.hpp"
+#include "eyecontact/devices/ptu/emulator.hpp"
+#include "eyecontact/devices/scip/urg_driver.hpp"
+#include "eyecontact/devices/scip/urg_emulator.hpp"
+#include "eyecontact/devices/serial/link.hpp"
+#include "eyecontact/tracking/ellipse_body_tracker.hpp"
+
+namespace eyecontact {
+
+namespace {
+
+std::unique_ptr<serial::Link> make_link(const std::string& port, int baud) {
+  if (port.rfind("tcp:", 0) == 0) {
+    const auto colon = port.rfind(':');
+    return serial::make_tcp_link(port.substr(4, colon - 4),
+                                 static_cast<unsigned short>(std::stoi(port.substr(colon + 1))));
+  }
+  return serial::make_serial_link(port, static_cast<unsigned>(baud));
+}
+
+// The simulated person in the laser's own frame, as the emulator's scene wants it.
+scip::SceneEllipse person_in_laser_frame(const Config& c) {
+  const Eigen::Vector2d p =
+      c.frames.laser.isometry().inverse() * c.sim.person.position();
+  scip::SceneEllipse e;
+  e.x_m = p.x();
+  e.y_m = p.y();
+  // The ellipse's a axis runs across the shoulders: 90° from the direction the body faces.
+  e.theta_rad = wrap_angle(c.sim.person.yaw_rad - c.frames.laser.yaw_rad + kPi / 2);
+  e.a_m = c.body.shoulder_semi_axis_m;
+  e.b_m = c.body.depth_semi_axis_m;
+  return e;
+}
+
+BodyTrackerParams tracker_params(const Config& c) {
+  BodyTrackerParams p;
+  p.laser_pose = c.frames.laser;
+  p.tracking_distance_m = c.body.tracking_distance_m;
+  p.shoulder_semi_axis_m = c.body.shoulder_semi_axis_m;
+  p.depth_semi_axis_m = c.body.depth_semi_axis_m;
+  p.sigma_d_m2 = c.body.sigma_d_m * c.body.sigma_d_m;
+  p.particles = c.body.particles;
+  p.max_tracks = c.body.max_tracks;
+  p.birth_scans = c.body.birth_scans;
+  p.death_misses = c.body.death_misses;
+  p.max_turn_rate_rad_s = c.body.max_turn_rate_rad_s;
+  p.seed = c.sim.seed;
+  return p;
+}
+
+}  // namespace
+
+Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder, Clock& clock)
+    : laser_port_(c.devices.laser.port), ptu_port_(c.devices.ptu.port) {
+  if (sim) {
+    laser_port_ = (folder / "laser.pty").string();
+    ptu_port_ = (folder / "ptu.pty").string();
+    scip::RoomSceneConfig room;
+    room.width_m = c.sim.room_width_m;
+    room.depth_m = c.sim.room_depth_m;
+    room.ellipses.push_back(person_in_laser_frame(c));
+    scene_ = std::make_unique<scip::RoomScene>(room);
+    scip::UrgEmulatorConfig ue;
+    ue.link_path = laser_port_;
+    ue.model.seed = c.sim.seed;
+    laser_emulator_ = std::make_unique<scip::UrgEmulator>(ue, *scene_, clock);
+    laser_emulator_->start();
+    ptu::PtuEmulatorOptions pe;
+    pe.link_path = ptu_port_;
+    pe.params.power_up_homing = from_seconds(c.sim.homing_s);
+    ptu_emulator_ = std::make_unique<ptu::PtuEmulator>(pe, clock);
+  }
+  if (laser_port_ != "none") {
+    scip::UrgDriverConfig dc;
+    if (c.devices.capture) dc.capture_path = (folder / "laser.scip").string();
+    laser_ = std::make_unique<scip::UrgDriver>(make_link(laser_port_, c.devices.laser.baud), clock,
+                                               dc);
+  }
+  if (ptu_port_ != "none") {
+    ptu::PtuDriverOptions po;
+    if (c.devices.capture) po.capture_path = (folder / "ptu.log").string();
+    ptu_ = std::make_unique<ptu::PtuDriver>(make_link(ptu_port_, c.devices.ptu.baud), clock, po);
+  }
+  tracker_ = std::make_unique<EllipseBodyTracker>(tracker_params(c));
+}
+
+Devices::~Devices() {
+  // Drivers first (QT to the laser, link closed), then the emulators they talk to.
+  laser_.reset();
+  ptu_.reset();
+  laser_emulator_.reset();
+  ptu_emulator_.reset();
+}
+
+Components Devices::components() const {
+  Components k;
+  k.laser = laser_.get();
+  k.body_tracker = tracker_.get();
+  k.ptu = ptu_.get();
+  return k;
+}
+
+std::string Devices::describe() const {
+  return fmt::format("laser {}{}, PTU {}{}, body tracker on", laser_ ? laser_port_ : "none",
+                     laser_emulator_ ? " (emulated URG-04LX)" : "", ptu_ ? ptu_port_ : "none",
+                     ptu_emulator_ ? " (emulated PTU-D46)" : "");
+}
+
+}  // namespace eyecontact
