@@ -7,11 +7,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -105,14 +105,19 @@ std::vector<nlohmann::json> json_lines(const std::string& out) {
   return lines;
 }
 
+// The number just before `what` in the summary line ("58 scans" → 58).
 std::uint64_t summary_number(const std::string& err, const std::string& what) {
-  std::smatch m;
-  const std::regex re("([0-9]+) " + what);
-  if (!std::regex_search(err, m, re)) {
-    ADD_FAILURE() << "no '" << what << "' in: " << err;
+  const std::size_t at = err.find(" " + what);
+  std::size_t begin = at;
+  while (at != std::string::npos && begin > 0 &&
+         std::isdigit(static_cast<unsigned char>(err[begin - 1])) != 0) {
+    --begin;
+  }
+  if (at == std::string::npos || begin == at) {
+    ADD_FAILURE() << "no '<number> " << what << "' in: " << err;
     return 0;
   }
-  return std::stoull(m[1].str());
+  return std::stoull(err.substr(begin, at - begin));
 }
 
 double facing(double x, double y, Pose2 laser) {
