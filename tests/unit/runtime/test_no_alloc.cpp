@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <new>
 
+#include "test_support/counting_new.hpp"
+
 #include "eyecontact/core/logging.hpp"
 #include "eyecontact/core/record_writer.hpp"
 #include "eyecontact/runtime/daemon_tick.hpp"
@@ -16,21 +18,8 @@
 #include "eyecontact/runtime/systemd_notify.hpp"
 #include "eyecontact/runtime/tick_loop.hpp"
 
-namespace {
-thread_local bool t_counting = false;
-std::atomic<std::uint64_t> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+using eyecontact::test_support::g_allocations;
+using eyecontact::test_support::t_counting;
 
 namespace eyecontact {
 namespace {
