@@ -1,3 +1,4 @@
+#include "eyecontact/core/yaml_text.hpp"
 #include "eyecontact/behaviour/method_table.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -232,15 +233,7 @@ class Loader {
 MethodTable load_method_table(std::string_view yaml_text, const std::string& source,
                               MethodTable base) {
   std::vector<ConfigIssue> issues;
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml_text));
-  } catch (const YAML::Exception& e) {
-    issues.push_back(ConfigIssue{source, e.mark.is_null() ? 0 : e.mark.line + 1,
-                                 e.mark.is_null() ? 0 : e.mark.column + 1, "",
-                                 "YAML syntax error: " + e.msg});
-    throw ConfigError(std::move(issues));
-  }
+  const YAML::Node root = load_yaml_text(yaml_text, source);
   if (!root.IsDefined() || root.IsNull()) return base;  // empty file: the defaults
   Loader loader(source, issues);
   loader.root(root, base);

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "eyecontact/core/logging.hpp"
+#include "eyecontact/core/yaml_text.hpp"
 
 namespace eyecontact {
 
@@ -433,18 +434,20 @@ class Writer {
 
 }  // namespace
 
+YAML::Node load_yaml_text(std::string_view text, const std::string& source) {
+  try {
+    return YAML::Load(std::string(text));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError({ConfigIssue{source, e.mark.is_null() ? 0 : e.mark.line + 1,
+                                   e.mark.is_null() ? 0 : e.mark.column + 1, "",
+                                   "YAML syntax error: " + e.msg}});
+  }
+}
+
 Config parse_config(std::string_view yaml_text, const std::string& source) {
   Config c;
   std::vector<ConfigIssue> issues;
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml_text));
-  } catch (const YAML::Exception& e) {
-    issues.push_back(ConfigIssue{source, e.mark.is_null() ? 0 : e.mark.line + 1,
-                                 e.mark.is_null() ? 0 : e.mark.column + 1, "",
-                                 "YAML syntax error: " + e.msg});
-    throw ConfigError(std::move(issues));
-  }
+  const YAML::Node root = load_yaml_text(yaml_text, source);
   if (root.IsNull() || !root.IsDefined()) return c;  // an empty file means all defaults
   if (!root.IsMap()) {
     const YAML::Mark m = root.Mark();
