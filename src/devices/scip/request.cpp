@@ -137,26 +137,18 @@ int range_width(Command c) {
 bool is_scan_command(Command c) { return range_width(c) != 0; }
 bool is_streaming_command(Command c) { return c == Command::kMD || c == Command::kMS; }
 
-Request Request::md(ScanParams p, std::string_view tag) {
-  Request r = with(Command::kMD, tag);
+namespace {
+Request scan_request(Command c, ScanParams p, std::string_view tag) {
+  Request r = Request::simple(c, tag);
   r.scan = p;
   return r;
 }
-Request Request::ms(ScanParams p, std::string_view tag) {
-  Request r = with(Command::kMS, tag);
-  r.scan = p;
-  return r;
-}
-Request Request::gd(ScanParams p, std::string_view tag) {
-  Request r = with(Command::kGD, tag);
-  r.scan = p;
-  return r;
-}
-Request Request::gs(ScanParams p, std::string_view tag) {
-  Request r = with(Command::kGS, tag);
-  r.scan = p;
-  return r;
-}
+}  // namespace
+
+Request Request::md(ScanParams p, std::string_view tag) { return scan_request(Command::kMD, p, tag); }
+Request Request::ms(ScanParams p, std::string_view tag) { return scan_request(Command::kMS, p, tag); }
+Request Request::gd(ScanParams p, std::string_view tag) { return scan_request(Command::kGD, p, tag); }
+Request Request::gs(ScanParams p, std::string_view tag) { return scan_request(Command::kGS, p, tag); }
 Request Request::simple(Command c, std::string_view tag) { return with(c, tag); }
 Request Request::tm(int code, std::string_view tag) {
   Request r = with(Command::kTM, tag);
