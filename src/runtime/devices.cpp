@@ -63,6 +63,8 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
     room.width_m = c.sim.room_width_m;
     room.depth_m = c.sim.room_depth_m;
     room.ellipses.push_back(person_in_laser_frame(c));
+    room.range_noise_scale = 0.5;  // the datasheet's accuracy as a 2σ bound
+    room.noise_seed = c.sim.seed;
     scene_ = std::make_unique<scip::RoomScene>(room);
     scip::UrgEmulatorConfig ue;
     ue.link_path = laser_port_;

@@ -15,22 +15,41 @@ constexpr int kMinVisiblePoints = 3;
 // Likelihood (paper §4.2)
 
 EllipseLikelihood::EllipseLikelihood(const BodyTrackerParams& p)
-    : a_m_(p.shoulder_semi_axis_m),
-      b_m_(p.depth_semi_axis_m),
-      sigma_d_m2_(p.sigma_d_m2),
+    : sigma_d_m2_(p.sigma_d_m2),
       occlusion_tol_m_(p.occlusion_tolerance_m),
       occluded_d_m_(p.occluded_point_distance_m),
-      min_incidence_cos_(p.min_incidence_cos),
+      min_incidence_cos2_(p.min_incidence_cos * p.min_incidence_cos),
       owner_r2_((p.shoulder_semi_axis_m + p.explained_margin_m) *
                 (p.shoulder_semi_axis_m + p.explained_margin_m)) {
   const int k = std::max(4, p.evaluation_points);
-  cos_t_.resize(static_cast<std::size_t>(k));
-  sin_t_.resize(static_cast<std::size_t>(k));
+  const double a = p.shoulder_semi_axis_m, b = p.depth_semi_axis_m;
+  points_.resize(static_cast<std::size_t>(k));
   for (int i = 0; i < k; ++i) {
     const double t = 2.0 * kPi * i / k;
-    cos_t_[static_cast<std::size_t>(i)] = std::cos(t);
-    sin_t_[static_cast<std::size_t>(i)] = std::sin(t);
+    ContourPoint& c = points_[static_cast<std::size_t>(i)];
+    // Body frame: forward (θ) along b, left along a (the shoulders).
+    c.fx = b * std::cos(t);
+    c.fy = a * std::sin(t);
+    // Outward normal of (fx/b)² + (fy/a)² = 1 is (fx/b², fy/a²), i.e. (cos t / b, sin t / a).
+    c.nfx = std::cos(t) / b;
+    c.nfy = std::sin(t) / a;
+    c.n2 = c.nfx * c.nfx + c.nfy * c.nfy;  // invariant under rotation
   }
+}
+
+bool EllipseLikelihood::ray_passes_near(double rx, double ry, double ray2, double lx, double ly,
+                                        const Eigen::Vector2d* others, int other_count) const {
+  // Could another body stand between the laser and this point? Only if its centre lies within
+  // owner distance of the ray segment, in front of the point. Saves the bearing (atan2) lookup
+  // for every other evaluation point.
+  for (int o = 0; o < other_count; ++o) {
+    const double ox = others[o].x() - lx, oy = others[o].y() - ly;
+    const double along = ox * rx + oy * ry;  // |o|·|r|·cos
+    if (along <= 0.0 || along > ray2) continue;  // behind the laser, or beyond the point
+    const double perp2 = ox * ox + oy * oy - along * along / ray2;
+    if (perp2 < owner_r2_) return true;
+  }
+  return false;
 }
 
 double EllipseLikelihood::log_alpha(double x_m, double y_m, double theta_rad,
@@ -42,54 +61,49 @@ double EllipseLikelihood::log_alpha(double x_m, double y_m, double theta_rad,
   const double st = std::sin(theta_rad);
   const double lx = laser.pose.x_m;
   const double ly = laser.pose.y_m;
-  double d_max = 0.0;
+  double d2_max = 0.0;
   int used = 0;
-  for (std::size_t k = 0; k < cos_t_.size(); ++k) {
-    // Body frame: forward (θ) along b, left along a (the shoulders).
-    const double fx = b_m_ * cos_t_[k];
-    const double fy = a_m_ * sin_t_[k];
-    const double px = x_m + ct * fx - st * fy;
-    const double py = y_m + st * fx + ct * fy;
-    // Outward normal of (fx/b)² + (fy/a)² = 1 is (fx/b², fy/a²), i.e. (cos t / b, sin t / a).
-    const double nfx = cos_t_[k] / b_m_;
-    const double nfy = sin_t_[k] / a_m_;
-    const double nx = ct * nfx - st * nfy;
-    const double ny = st * nfx + ct * nfy;
+  for (const ContourPoint& c : points_) {
+    const double px = x_m + ct * c.fx - st * c.fy;
+    const double py = y_m + st * c.fx + ct * c.fy;
+    const double nx = ct * c.nfx - st * c.nfy;
+    const double ny = st * c.nfx + ct * c.nfy;
     const double rx = px - lx;
     const double ry = py - ly;
     // Paper §4.2: only the contour that faces the laser is observed; a point is visible when the
     // inner product of its normal and the ray from the laser is negative.
     const double dot = nx * rx + ny * ry;
     if (dot >= 0.0) continue;
-    const double ray_m = std::hypot(rx, ry);
-    if (-dot < min_incidence_cos_ * ray_m * std::hypot(nx, ny)) continue;  // grazing
-    const Eigen::Vector2d p(px, py);
-    const int step = laser.step_of(p);
-    const double r_meas = scan.range_at(step);
-    if (r_meas < 0.0) continue;  // outside the scanned sector: not observable
+    const double ray2 = rx * rx + ry * ry;
+    if (dot * dot < min_incidence_cos2_ * ray2 * c.n2) continue;  // grazing
+    if (!scan.in_sector(px, py)) continue;  // outside the scanned sector: not observable
     // Not in the paper: a point behind a nearer return of another tracked person is occluded by
     // them and says nothing about this body; its lookup would kill a track that walks behind
     // someone. It is skipped like a back-facing point.
-    if (r_meas > 0.0 && r_meas < ray_m - occlusion_tol_m_ && other_count > 0) {
-      const int idx = scan.index_by_step[step];
-      bool by_other = false;
-      if (idx >= 0) {
-        const Eigen::Vector2d& q = scan.room_m[idx];
-        for (int o = 0; o < other_count && !by_other; ++o) {
-          by_other = (q - others[o]).squaredNorm() < owner_r2_;
+    if (other_count > 0 && ray_passes_near(rx, ry, ray2, lx, ly, others, other_count)) {
+      const int step = laser.step_of(Eigen::Vector2d(px, py));
+      const double r_meas = scan.range_at(step);
+      if (r_meas > 0.0 && r_meas < std::sqrt(ray2) - occlusion_tol_m_) {
+        const int idx = scan.index_by_step[static_cast<std::size_t>(step)];
+        bool by_other = false;
+        if (idx >= 0) {
+          const Eigen::Vector2d& q = scan.room_m[static_cast<std::size_t>(idx)];
+          for (int o = 0; o < other_count && !by_other; ++o) {
+            by_other = (q - others[o]).squaredNorm() < owner_r2_;
+          }
         }
+        if (by_other) continue;
       }
-      if (by_other) continue;
     }
-    d_max = std::max(d_max, image.lookup(p));
+    d2_max = std::max(d2_max, image.lookup_squared(px, py));
     ++used;
   }
   visible = used;
   // Too little of the contour in view (hidden, or outside the sector): a fixed, fair distance,
   // so hiding behind someone never scores better than a good fit and the track coasts.
-  if (used < kMinVisiblePoints) d_max = std::max(d_max, occluded_d_m_);
-  d_max_m = d_max;
-  return -(d_max * d_max) / sigma_d_m2_;  // log of α = exp(−d_max²/σ_d)
+  if (used < kMinVisiblePoints) d2_max = std::max(d2_max, occluded_d_m_ * occluded_d_m_);
+  d_max_m = std::sqrt(d2_max);
+  return -d2_max / sigma_d_m2_;  // log of α = exp(−d_max²/σ_d)
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -4,47 +4,130 @@
 #include <cmath>
 #include <limits>
 
-#include <opencv2/imgproc.hpp>
-
 namespace eyecontact {
 
-DistanceImage::DistanceImage(double cell_m, double field_radius_m, double margin_m)
+namespace {
+// "No point in this column": larger than any squared distance inside the image, small enough that
+// the parabola arithmetic below stays exact in double precision.
+constexpr double kFar = 1e12;
+}  // namespace
+
+DistanceImage::DistanceImage(double cell_m, double half_size_m, double margin_m)
     : cell_m_(cell_m),
       inv_cell_(1.0 / cell_m),
       margin_m_(margin_m),
-      max_cells_(static_cast<int>(std::ceil(2.0 * (field_radius_m + margin_m) / cell_m)) + 2),
-      src_full_(max_cells_, max_cells_, CV_8UC1),
-      dist_full_(max_cells_, max_cells_, CV_32FC1) {}
+      margin_m2_(margin_m * margin_m),
+      size_(std::max(2, static_cast<int>(std::ceil(2.0 * half_size_m / cell_m)))) {
+  const auto cells = static_cast<std::size_t>(size_) * static_cast<std::size_t>(size_);
+  seed_.assign(cells, 0);
+  cell_d2_.assign(cells, 0.0F);
+  d2_m2_.assign(cells, static_cast<float>(margin_m2_));
+  f_.assign(static_cast<std::size_t>(size_), 0.0);
+  z_.assign(static_cast<std::size_t>(size_) + 1, 0.0);
+  v_.assign(static_cast<std::size_t>(size_), 0);
+  cols_.assign(static_cast<std::size_t>(size_), 0);
+  last_.assign(static_cast<std::size_t>(size_), -1);
+}
 
-void DistanceImage::build(const ScanPoints& points) {
-  if (points.count == 0) {
-    width_ = height_ = 0;  // every lookup saturates
+double DistanceImage::lookup(const Eigen::Vector2d& p_room) const {
+  return std::sqrt(lookup_squared(p_room.x(), p_room.y()));
+}
+
+void DistanceImage::build(const ScanPoints& points, const Eigen::Vector2d& centre_m) {
+  const double half = 0.5 * size_ * cell_m_;
+  origin_x_m_ = centre_m.x() - half;
+  origin_y_m_ = centre_m.y() - half;
+  std::fill(seed_.begin(), seed_.end(), std::uint8_t{0});
+  points_inside_ = 0;
+  for (std::size_t i = 0; i < points.count; ++i) {
+    const double fx = (points.room_m[i].x() - origin_x_m_) * inv_cell_;
+    const double fy = (points.room_m[i].y() - origin_y_m_) * inv_cell_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < size_ && fy < size_)) continue;
+    seed_[static_cast<std::size_t>(static_cast<int>(fy) * size_ + static_cast<int>(fx))] = 1;
+    ++points_inside_;
+  }
+  if (points_inside_ == 0) {
+    std::fill(d2_m2_.begin(), d2_m2_.end(), static_cast<float>(margin_m2_));
+    std::fill(cell_d2_.begin(), cell_d2_.end(), std::numeric_limits<float>::infinity());
     return;
   }
-  double x_min = std::numeric_limits<double>::infinity(), y_min = x_min;
-  double x_max = -x_min, y_max = -x_min;
-  for (std::size_t i = 0; i < points.count; ++i) {
-    x_min = std::min(x_min, points.room_m[i].x());
-    x_max = std::max(x_max, points.room_m[i].x());
-    y_min = std::min(y_min, points.room_m[i].y());
-    y_max = std::max(y_max, points.room_m[i].y());
+  transform();
+}
+
+void DistanceImage::transform() {
+  const int n = size_;
+  const auto un = static_cast<std::size_t>(n);
+  // Pass 1, per column: squared distance (cells²) to the nearest seed in the same column, kFar
+  // where the column has none. Two sweeps over the rows (row-major, so the inner loop runs along
+  // memory); last_ holds, per column, the row of the last seed seen (−1 = none yet).
+  int seeded = 0;
+  for (std::size_t c = 0; c < un; ++c) last_[c] = -1;
+  for (int r = 0; r < n; ++r) {
+    const std::uint8_t* seed = &seed_[static_cast<std::size_t>(r) * un];
+    float* g = &cell_d2_[static_cast<std::size_t>(r) * un];
+    for (std::size_t c = 0; c < un; ++c) {
+      if (seed[c] != 0) last_[c] = r;
+      const int d = r - last_[c];
+      g[c] = last_[c] < 0 ? static_cast<float>(kFar) : static_cast<float>(d * d);
+    }
   }
-  origin_x_m_ = x_min - margin_m_;
-  origin_y_m_ = y_min - margin_m_;
-  width_ = std::min(max_cells_, static_cast<int>((x_max - origin_x_m_ + margin_m_) * inv_cell_) + 1);
-  height_ = std::min(max_cells_, static_cast<int>((y_max - origin_y_m_ + margin_m_) * inv_cell_) + 1);
-  // ROI views of the preallocated buffers: no allocation; distanceTransform writes into dist_
-  // in place because its size and type already match.
-  src_ = src_full_(cv::Rect(0, 0, width_, height_));
-  dist_ = dist_full_(cv::Rect(0, 0, width_, height_));
-  src_.setTo(cv::Scalar(255));
-  for (std::size_t i = 0; i < points.count; ++i) {
-    const int cx = static_cast<int>((points.room_m[i].x() - origin_x_m_) * inv_cell_);
-    const int cy = static_cast<int>((points.room_m[i].y() - origin_y_m_) * inv_cell_);
-    if (cx >= 0 && cy >= 0 && cx < width_ && cy < height_) src_.ptr<std::uint8_t>(cy)[cx] = 0;
+  for (std::size_t c = 0; c < un; ++c) {
+    if (last_[c] >= 0) cols_[static_cast<std::size_t>(seeded++)] = static_cast<int>(c);
+    last_[c] = -1;
   }
-  // Exact Euclidean distance (in cells) to the nearest zero cell, i.e. the nearest scan point.
-  cv::distanceTransform(src_, dist_, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  for (int r = n - 1; r >= 0; --r) {
+    const std::uint8_t* seed = &seed_[static_cast<std::size_t>(r) * un];
+    float* g = &cell_d2_[static_cast<std::size_t>(r) * un];
+    for (std::size_t c = 0; c < un; ++c) {
+      if (seed[c] != 0) last_[c] = r;
+      if (last_[c] >= 0) {
+        const int d = last_[c] - r;
+        g[c] = std::min(g[c], static_cast<float>(d * d));
+      }
+    }
+  }
+  // Pass 2, per row: the lower envelope of the parabolas (q − p)² + g(p) over the seeded columns
+  // p only (a column without a seed is kFar everywhere and never the minimum), then read it out
+  // for every cell q. Exact.
+  for (int r = 0; r < n; ++r) {
+    float* g = &cell_d2_[static_cast<std::size_t>(r) * un];
+    float* out = &d2_m2_[static_cast<std::size_t>(r) * un];
+    int k = 0;
+    v_[0] = cols_[0];
+    f_[0] = g[cols_[0]];
+    z_[0] = -std::numeric_limits<double>::infinity();
+    z_[1] = std::numeric_limits<double>::infinity();
+    for (int i = 1; i < seeded; ++i) {
+      const int q = cols_[static_cast<std::size_t>(i)];
+      const double fq = g[q];
+      double s = 0.0;
+      for (;;) {
+        const auto uk = static_cast<std::size_t>(k);
+        const int p = v_[uk];
+        s = ((fq + static_cast<double>(q) * q) - (f_[uk] + static_cast<double>(p) * p)) /
+            (2.0 * (q - p));
+        if (s > z_[uk]) break;  // z_[0] = −inf ends it at k = 0
+        --k;
+      }
+      ++k;
+      const auto uk = static_cast<std::size_t>(k);
+      v_[uk] = q;
+      f_[uk] = fq;
+      z_[uk] = s;
+      z_[uk + 1] = std::numeric_limits<double>::infinity();
+    }
+    k = 0;
+    const double cell2 = cell_m_ * cell_m_;
+    for (int q = 0; q < n; ++q) {
+      while (z_[static_cast<std::size_t>(k) + 1] < q) ++k;
+      const auto uk = static_cast<std::size_t>(k);
+      const double dq = q - v_[uk];
+      const double d = dq * dq + f_[uk];
+      g[q] = static_cast<float>(d);  // the row's input is in f_ now: overwrite in place
+      const double m2 = d * cell2;
+      out[q] = static_cast<float>(m2 < margin_m2_ ? m2 : margin_m2_);
+    }
+  }
 }
 
 }  // namespace eyecontact

@@ -16,11 +16,14 @@ constexpr int kEdgeLookSteps = 4;
 EllipseBodyTracker::EllipseBodyTracker(const BodyTrackerParams& params)
     : p_(params),
       laser_(LaserGeometry::from(params)),
-      image_(params.cell_m, params.tracking_distance_m, params.image_margin_m),
       rng_(params.seed) {
   const auto n = static_cast<std::size_t>(std::max(1, p_.max_tracks));
   filters_.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) filters_.emplace_back(p_);
+  images_.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    filters_.emplace_back(p_);
+    images_.emplace_back(p_.cell_m, p_.image_half_size_m, p_.image_margin_m);
+  }
   tracks_.resize(n);
   status_.reserve(n);
   centres_.resize(n);
@@ -44,7 +47,6 @@ void EllipseBodyTracker::update(const LaserScan& scan, BodySet& out) {
   last_stamp_ = scan.stamp;
 
   scan_to_points(scan, laser_, p_.tracking_distance_m, points_);
-  image_.build(points_);
   update_tracks(dt_s);
   find_clusters();
   update_candidates();
@@ -68,7 +70,10 @@ void EllipseBodyTracker::update_tracks(double dt_s) {
     for (std::size_t j = 0; j < n; ++j) {
       if (j != i && tracks_[j].alive) others_[static_cast<std::size_t>(others++)] = centres_[j];
     }
-    t.last = filters_[i].update(dt_s, laser_, points_, image_, others_.data(), others, rng_);
+    // The distance image around where the body will be after this step.
+    const BodyState& e = filters_[i].estimate();
+    images_[i].build(points_, {e.x_m + e.vx_m_s * dt_s, e.y_m + e.vy_m_s * dt_s});
+    t.last = filters_[i].update(dt_s, laser_, points_, images_[i], others_.data(), others, rng_);
     if (hint_yaw_rad_ && t.id == target_) filters_[i].apply_heading_hint(*hint_yaw_rad_);
     ++t.age;
     if (t.last.occluded) {

@@ -39,6 +39,15 @@ void scan_to_points(const LaserScan& scan, const LaserGeometry& laser, double tr
   out.last_step = static_cast<int>(scan.first_step) + static_cast<int>(n) - 1;
   const double c = std::cos(laser.pose.yaw_rad);
   const double s = std::sin(laser.pose.yaw_rad);
+  out.origin_m = laser.pose.position();
+  {
+    const double half = 0.5 * laser.rad_per_step();
+    const double lo = laser.pose.yaw_rad + laser.step_to_rad(out.first_step) - half;
+    const double hi = laser.pose.yaw_rad + laser.step_to_rad(out.last_step) + half;
+    out.sector_lo_dir = {std::cos(lo), std::sin(lo)};
+    out.sector_hi_dir = {std::cos(hi), std::sin(hi)};
+    out.sector_reflex = hi - lo > kPi;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const int step = static_cast<int>(scan.first_step) + static_cast<int>(i);
     const double r_m = 0.001 * scan.ranges_mm[i];

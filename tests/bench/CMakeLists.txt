@@ -5,3 +5,4 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/scip.cmake)
 add_executable(bench_tracking bench_tracking.cpp)
 target_link_libraries(bench_tracking PRIVATE eyecontact_options eyecontact::tracking benchmark::benchmark_main)
 target_include_directories(bench_tracking PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(bench_tracking PRIVATE -Wno-mismatched-new-delete)  # counting_new.hpp

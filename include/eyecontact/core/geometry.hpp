@@ -16,6 +16,7 @@ constexpr double rad_to_deg(double rad) { return rad * (180.0 / kPi); }
 
 // Wraps an angle to (-pi, pi].
 inline double wrap_angle(double rad) {
+  if (rad > -kPi && rad <= kPi) return rad;  // the common case, and what remainder() returns
   double a = std::remainder(rad, 2.0 * kPi);  // in [-pi, pi]
   if (a <= -kPi) a += 2.0 * kPi;
   return a;

@@ -51,8 +51,16 @@ class EllipseLikelihood {
                    double& d_max_m) const;
 
  private:
-  std::vector<double> cos_t_, sin_t_;  // parametric angles of the evaluation points
-  double a_m_, b_m_, sigma_d_m2_, occlusion_tol_m_, occluded_d_m_, min_incidence_cos_;
+  bool ray_passes_near(double rx, double ry, double ray2, double lx, double ly,
+                       const Eigen::Vector2d* others, int other_count) const;
+
+  struct ContourPoint {
+    double fx, fy;    // evaluation point in the body frame (x forward along b, y left along a)
+    double nfx, nfy;  // its outward normal (unnormalised) in the body frame
+    double n2;        // |normal|²
+  };
+  std::vector<ContourPoint> points_;
+  double sigma_d_m2_, occlusion_tol_m_, occluded_d_m_, min_incidence_cos2_;
   double owner_r2_;  // a return within this (squared) of another track's centre is its
 };
 

@@ -30,7 +30,7 @@ struct BodyTrackerParams {
   // another one keeps its track. With fewer than 3 usable points d_max is at least
   // occluded_point_distance_m, so hiding behind someone never scores better than a fair fit.
   double occlusion_tolerance_m = 0.10;
-  double occluded_point_distance_m = 0.03;
+  double occluded_point_distance_m = 0.06;
   // Refinement of the paper's sign test: points seen at grazing incidence (cos < this between the
   // normal and the ray) are skipped too. Laser rays are sparse there (at 80° incidence the scan
   // points are ~10 cm apart along the contour at 2 m), so d_max would measure the sampling, not
@@ -39,17 +39,20 @@ struct BodyTrackerParams {
 
   // --- distance image -----------------------------------------------------------------------
   double cell_m = 0.01;            // 1 cm cells: below the URG's ±1 cm accuracy
-  double image_margin_m = 0.40;    // around the scan points; lookups outside saturate here
+  double image_margin_m = 0.40;    // lookups saturate here: a lost cloud still feels the way back
+  // One image per track, centre ± this around its predicted position: the contour (a) plus the
+  // particles' spread (birth spread, a step of walking) plus the saturation margin.
+  double image_half_size_m = 0.60;
 
   // --- particle filter ----------------------------------------------------------------------
-  int particles = 300;
+  int particles = 600;
   double resample_ess_fraction = 0.5;   // systematic resampling when ESS < fraction·N
   double velocity_damping_tau_s = 3.0;  // a seated / slowly walking person: v decays to 0
   double accel_noise_m_s2 = 1.5;        // random acceleration (walking starts/stops)
   double angular_accel_noise_rad_s2 = deg_to_rad(120.0);
   double max_turn_rate_rad_s = deg_to_rad(120.0);  // bounded turn rate: no 180° jumps
   double position_noise_m = 0.01;       // per step, on top of the velocity model
-  double angle_noise_rad = deg_to_rad(2.0);
+  double angle_noise_rad = deg_to_rad(1.0);
   double default_dt_s = 0.1;            // URG-04LX: 10 scans/s (A6) when stamps are missing
   double max_dt_s = 0.5;
   double birth_position_spread_m = 0.08;

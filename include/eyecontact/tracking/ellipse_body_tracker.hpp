@@ -44,6 +44,7 @@ class EllipseBodyTracker final : public BodyTracker {
   // Diagnostics of the last update, one per live track.
   const std::vector<TrackStatus>& status() const { return status_; }
   const ScanPoints& points() const { return points_; }
+  const DistanceImage& image(std::size_t slot) const { return images_[slot]; }
   const BodyTrackerParams& params() const { return p_; }
 
  private:
@@ -79,7 +80,7 @@ class EllipseBodyTracker final : public BodyTracker {
   BodyTrackerParams p_;
   LaserGeometry laser_;
   ScanPoints points_;
-  DistanceImage image_;
+  std::vector<DistanceImage> images_;  // one per track slot
   std::mt19937_64 rng_;
   std::vector<BodyParticleFilter> filters_;
   std::vector<Track> tracks_;

@@ -43,6 +43,21 @@ struct ScanPoints {
   std::size_t dropped_error_codes = 0;
   std::size_t dropped_far = 0;  // beyond the max range or the tracking distance
 
+  // The scanned sector in the room frame (steps first_step..last_step, each ± half a step), for
+  // a cheap "is this point in view" test without atan2.
+  Eigen::Vector2d origin_m{0.0, 0.0};
+  Eigen::Vector2d sector_lo_dir{1.0, 0.0}, sector_hi_dir{1.0, 0.0};
+  bool sector_reflex = false;  // wider than 180° (the URG-04LX's 240°)
+
+  bool in_sector(double x_m, double y_m) const {
+    if (last_step < first_step) return false;
+    const double rx = x_m - origin_m.x(), ry = y_m - origin_m.y();
+    const double lo = sector_lo_dir.x() * ry - sector_lo_dir.y() * rx;  // cross(lo, r)
+    const double hi = rx * sector_hi_dir.y() - ry * sector_hi_dir.x();  // cross(r, hi)
+    // Within 180°: both sides must agree; wider: outside only in the blind wedge behind.
+    return sector_reflex ? (lo >= 0.0 || hi >= 0.0) : (lo >= 0.0 && hi >= 0.0);
+  }
+
   double range_at(int s) const {
     return s < first_step || s > last_step ? -1.0
                                                  : static_cast<double>(range_by_step_m[s]);

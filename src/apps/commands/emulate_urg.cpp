@@ -30,6 +30,7 @@ struct EmulateUrgOptions {
   double silence_after = -1.0, silence_for = 0.0;
   double unplug_after = -1.0, replug_after = -1.0;
   std::uint64_t seed = 1;
+  double noise = 0.5;
   std::uint32_t boot_timer_ms = 0;
 };
 
@@ -57,6 +58,8 @@ int run_emulate_urg(const EmulateUrgOptions& o) {
     std::cerr << "eyecontact emulate urg: --silence-after needs --silence-for S > 0\n";
     return 2;
   }
+  scene_cfg.range_noise_scale = o.noise;
+  scene_cfg.noise_seed = o.seed;
   scip::RoomScene scene(scene_cfg);
 
   scip::UrgEmulatorConfig cfg;
@@ -138,6 +141,10 @@ EYECONTACT_COMMAND(add_emulate_urg) {
   cmd->add_option("--boot-timer-ms", o.boot_timer_ms,
                   "sensor timer at boot (e.g. 16777000 to see the 24-bit wrap)")
       ->check(CLI::Range(0u, 0xFFFFFFu));
-  cmd->add_option("--seed", o.seed, "fault random seed");
+  cmd->add_option("--seed", o.seed, "fault and range-noise random seed");
+  cmd->add_option("--noise", o.noise,
+                  "range noise sigma, as a fraction of the datasheet accuracy (10 mm to 1 m, 1 % beyond); 0 = exact")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
   cmd->callback([&ctx] { ctx.exit_code = run_emulate_urg(o); });
 }

@@ -110,7 +110,12 @@ RoomSceneConfig load_scene_file(const std::string& path) {
   return c;
 }
 
-RoomScene::RoomScene(RoomSceneConfig config) : config_(std::move(config)) {}
+RoomScene::RoomScene(RoomSceneConfig config)
+    : config_(std::move(config)), noise_rng_(config_.noise_seed) {}
+
+void RoomScene::set_ellipses(std::span<const SceneEllipse> ellipses) {
+  config_.ellipses.assign(ellipses.begin(), ellipses.end());
+}
 
 double RoomScene::range_m(double angle_rad) const {
   const double dx = std::cos(angle_rad), dy = std::sin(angle_rad);
@@ -126,16 +131,25 @@ double RoomScene::range_m(double angle_rad) const {
   return best;
 }
 
-std::uint16_t RoomScene::step_range_mm(int step) const {
-  const double r_mm = range_m(urg04lx_step_to_rad(step)) * kMmPerM;
+std::uint16_t RoomScene::to_report_mm(double r_m) const {
+  const double r_mm = r_m * kMmPerM;
   if (!(r_mm <= kUrg04lxDmaxMm)) return 0;  // beyond DMAX: code 0, "possibly at 22 m" (A8)
   if (r_mm < kUrg04lxDminMm) return kUrg04lxDminMm;
   return static_cast<std::uint16_t>(std::lround(r_mm));
 }
 
+std::uint16_t RoomScene::step_range_mm(int step) const {
+  return to_report_mm(range_m(urg04lx_step_to_rad(step)));
+}
+
 void RoomScene::fill(std::span<std::uint16_t> ranges_by_step, Nanos /*scan_start*/) {
   for (std::size_t s = 0; s < ranges_by_step.size(); ++s) {
-    ranges_by_step[s] = step_range_mm(static_cast<int>(s));
+    double r_m = range_m(urg04lx_step_to_rad(static_cast<int>(s)));
+    if (config_.range_noise_scale > 0.0 && std::isfinite(r_m)) {
+      const double accuracy_m = r_m < 1.0 ? 0.010 : 0.010 * r_m;  // URG-04LX datasheet
+      r_m += config_.range_noise_scale * accuracy_m * gauss_(noise_rng_);
+    }
+    ranges_by_step[s] = to_report_mm(r_m);
   }
 }
 

@@ -72,13 +72,13 @@ TEST(BodyTracker, StaticPersonIsFoundWithinAFewCentimetres) {
   const double x = 1.6, y = 0.4;
   const auto frames = run([&](int) { return std::vector<SynthBody>{{x, y, facing_laser(x, y)}}; },
                           40, 7);
-  // Born after birth_scans consistent scans.
+  // Born after birth_scans consistent scans, reported once its contour fitted (a scan or two).
   int first = -1;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     if (frames[k].out.count > 0 && first < 0) first = static_cast<int>(k);
   }
   ASSERT_GE(first, 2);
-  EXPECT_LE(first, 4);
+  EXPECT_LE(first, 5);
   double worst = 0.0, worst_theta = 0.0;
   for (std::size_t k = 20; k < frames.size(); ++k) {
     ASSERT_EQ(frames[k].out.count, 1);

@@ -2,6 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
+#include <random>
+#include <span>
+
+#include <opencv2/imgproc.hpp>
 
 #include "eyecontact/tracking/body_filter.hpp"
 #include "eyecontact/tracking/distance_image.hpp"
@@ -50,16 +55,80 @@ TEST(DistanceImage, LookupIsTheDistanceToTheNearestScanPoint) {
   pts.count = 2;
   pts.room_m[0] = {1.0, 0.0};
   pts.room_m[1] = {1.0, 0.5};
-  DistanceImage img(0.01, 3.0, 0.4);
-  img.build(pts);
+  DistanceImage img(0.01, 0.6, 0.4);
+  img.build(pts, {1.0, 0.2});
+  EXPECT_EQ(img.points_inside(), 2);
   EXPECT_NEAR(img.lookup({1.0, 0.0}), 0.0, 0.011);
   EXPECT_NEAR(img.lookup({1.2, 0.0}), 0.2, 0.011);
   EXPECT_NEAR(img.lookup({1.0, 0.3}), 0.2, 0.011);
   EXPECT_NEAR(img.lookup({1.1, 0.1}), std::hypot(0.1, 0.1), 0.011);
-  EXPECT_DOUBLE_EQ(img.lookup({5.0, 5.0}), 0.4);  // outside: saturated at the margin
+  EXPECT_NEAR(img.lookup_squared(1.1, 0.1), 0.02, 0.003);
+  EXPECT_NEAR(img.lookup({1.55, 0.2}), 0.4, 1e-6);  // 0.45 m away: saturated at the margin
+  EXPECT_DOUBLE_EQ(img.lookup({5.0, 5.0}), 0.4);   // outside the image: saturated
+  // Points outside the square around the centre do not count.
+  img.build(pts, {3.0, 3.0});
+  EXPECT_EQ(img.points_inside(), 0);
+  EXPECT_NEAR(img.lookup({3.0, 3.0}), 0.4, 1e-6);
   pts.count = 0;
-  img.build(pts);
-  EXPECT_DOUBLE_EQ(img.lookup({1.0, 0.0}), 0.4);
+  img.build(pts, {1.0, 0.0});
+  EXPECT_NEAR(img.lookup({1.0, 0.0}), 0.4, 1e-6);
+}
+
+TEST(DistanceImage, AgreesWithOpenCvsExactDistanceTransformCellForCell) {
+  // A synthetic scan's points near a body, and a random scatter: our EDT against
+  // cv::distanceTransform(DIST_L2, DIST_MASK_PRECISE), which is exact.
+  BodyTrackerParams p;
+  const LaserGeometry g = LaserGeometry::from(p);
+  test::ScanSynth synth(g.pose, test::SynthRoom{}, 5);
+  const std::array<test::SynthBody, 2> bodies{{{1.5, 0.0, kPi}, {1.8, 0.35, 2.0}}};
+  ScanPoints pts;
+  scan_to_points(synth.scan(bodies, 0), g, p.tracking_distance_m, pts);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-0.6, 0.6);
+  for (int round = 0; round < 2; ++round) {
+    if (round == 1) {  // a scatter of isolated points instead
+      pts.count = 25;
+      for (std::size_t i = 0; i < pts.count; ++i) pts.room_m[i] = {1.5 + u(rng), u(rng)};
+    }
+    DistanceImage img(p.cell_m, p.image_half_size_m, p.image_margin_m);
+    img.build(pts, {1.5, 0.1});
+    ASSERT_GT(img.points_inside(), 10);
+    const int n = img.size_cells();
+    cv::Mat src(n, n, CV_8UC1, cv::Scalar(255));
+    for (int r = 0; r < n; ++r) {
+      for (int c = 0; c < n; ++c) {
+        if (img.cell_d2(c, r) == 0.0F) src.at<std::uint8_t>(r, c) = 0;
+      }
+    }
+    cv::Mat dist;
+    cv::distanceTransform(src, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    double worst = 0.0;
+    for (int r = 0; r < n; ++r) {
+      for (int c = 0; c < n; ++c) {
+        const double ours = std::sqrt(static_cast<double>(img.cell_d2(c, r)));
+        worst = std::max(worst, std::abs(ours - dist.at<float>(r, c)));
+      }
+    }
+    EXPECT_LT(worst, 1e-3) << "round " << round;
+  }
+}
+
+TEST(ScanPoints, TheSectorTestMatchesTheStepRange) {
+  BodyTrackerParams p;
+  p.laser_pose = Pose2{0.5, -0.2, deg_to_rad(30.0)};
+  const LaserGeometry g = LaserGeometry::from(p);
+  test::ScanSynth synth(p.laser_pose, test::SynthRoom{}, 1);
+  ScanPoints pts;
+  scan_to_points(synth.scan(std::span<const test::SynthBody>{}, 0), g, p.tracking_distance_m, pts);
+  int inside = 0;
+  for (int deg = -180; deg < 180; ++deg) {
+    const double a = p.laser_pose.yaw_rad + deg_to_rad(deg + 0.5);
+    const Eigen::Vector2d q{p.laser_pose.x_m + std::cos(a), p.laser_pose.y_m + std::sin(a)};
+    const bool by_step = pts.range_at(g.step_of(q)) >= 0.0;
+    EXPECT_EQ(pts.in_sector(q.x(), q.y()), by_step) << deg;
+    inside += by_step ? 1 : 0;
+  }
+  EXPECT_NEAR(inside, 240, 1);  // the URG-04LX's 240° (steps 44..725)
 }
 
 TEST(EllipseLikelihood, TheTrueEllipseFitsBestAndOnlyTheNearSideIsEvaluated) {
@@ -71,8 +140,9 @@ TEST(EllipseLikelihood, TheTrueEllipseFitsBestAndOnlyTheNearSideIsEvaluated) {
   const LaserGeometry g = LaserGeometry::from(p);
   ScanPoints pts;
   scan_to_points(scan, g, p.tracking_distance_m, pts);
-  DistanceImage img(p.cell_m, p.tracking_distance_m, p.image_margin_m);
-  img.build(pts);
+  DistanceImage img(p.cell_m, p.image_half_size_m, p.image_margin_m);
+  // Off the cell grid of the contour points, so both ellipses below read the same cells.
+  img.build(pts, {1.5037, 0.0041});
   EllipseLikelihood lik(p);
   int visible = 0;
   double d_max = 0.0;

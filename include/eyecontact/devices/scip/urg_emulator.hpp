@@ -16,6 +16,8 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <random>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -37,6 +39,11 @@ struct RoomSceneConfig {
   double depth_m = 4.0;   // back wall to front wall (x)
   double laser_to_back_wall_m = 0.3;  // the laser stands this far in front of the back wall
   std::vector<SceneEllipse> ellipses;
+  // Range noise of fill(): Gaussian, σ = range_noise_scale × the datasheet accuracy (±10 mm
+  // up to 1 m, ±1 % of the distance beyond), then quantised to whole mm as the sensor reports.
+  // 0.5 reads the datasheet's ± as a 2σ bound; 0 gives exact ranges (step_range_mm()).
+  double range_noise_scale = 0.0;
+  std::uint64_t noise_seed = 1;
 };
 
 // Parses "x,y,theta_deg,a,b" (the --ellipse flag). nullopt with `error` set on bad text.
@@ -48,7 +55,11 @@ RoomSceneConfig load_scene_file(const std::string& path);
 class RoomScene final : public RangeSource {
  public:
   explicit RoomScene(RoomSceneConfig config);
+  // One revolution: every step's range with the configured noise.
   void fill(std::span<std::uint16_t> ranges_by_step, Nanos scan_start) override;
+  // Moves the people (a scripted scene, the virtual participant). Not thread-safe: call it from
+  // the thread that drives fill().
+  void set_ellipses(std::span<const SceneEllipse> ellipses);
   // Range of one ray in the laser frame, metres (+inf when nothing is hit).
   double range_m(double angle_rad) const;
   // What the sensor reports for a step: mm, or error code 0 beyond DMAX (A8: "possibly 22 m").
@@ -56,7 +67,11 @@ class RoomScene final : public RangeSource {
   const RoomSceneConfig& config() const { return config_; }
 
  private:
+  std::uint16_t to_report_mm(double r_m) const;
+
   RoomSceneConfig config_;
+  std::mt19937_64 noise_rng_;
+  std::normal_distribution<double> gauss_{0.0, 1.0};
 };
 
 struct UrgEmulatorConfig {

@@ -44,7 +44,8 @@ bool wait_for_symlink(const std::string& path, std::chrono::milliseconds timeout
 TEST(UrgCli, ProbeReadsTheEmulatorAsJson) {
   eyecontact::test_support::TempDir dir;
   const std::string link = dir.path() + "/laser";
-  // A body straight ahead: its b axis (0.15 m) faces the laser, so the front step sees 1.35 m.
+  // A body straight ahead: its b axis (0.15 m) faces the laser, so the front step sees 1.35 m
+  // (with the default range noise: σ = 0.5 % of 1.35 m ≈ 7 mm).
   Process emu(kEyecontact, {"emulate", "urg", "--link", link, "--ellipse", "1.5,0,90,0.25,0.15"});
   ASSERT_TRUE(wait_for_symlink(link, 5s));
   const std::string out = dir.path() + "/probe.json";
@@ -67,7 +68,8 @@ TEST(UrgCli, ProbeReadsTheEmulatorAsJson) {
   std::int64_t prev = -1;
   for (const auto& s : j["scans"]) {
     ASSERT_EQ(s["ranges_mm"].size(), 682u);
-    EXPECT_EQ(s["ranges_mm"][384 - 44], 1350);
+    const int front = s["ranges_mm"][384 - 44].get<int>();
+    EXPECT_NEAR(front, 1350, 35);  // 5σ
     EXPECT_GT(s["timestamp_ms"].get<std::int64_t>(), prev);
     prev = s["timestamp_ms"].get<std::int64_t>();
   }

@@ -5,10 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "eyecontact/devices/scip/urg_driver.hpp"
 #include "eyecontact/devices/scip/urg_emulator.hpp"
@@ -430,6 +432,57 @@ namespace eyecontact::scip {
 namespace {
 
 // ----- the emulator's scene and scheduled link faults ----------------------------------------
+
+TEST(RoomScene, RangeNoiseFollowsTheDatasheetAccuracyAndIsSeeded) {
+  // A wall 0.7 m ahead and a body at 2.35 m: σ = scale × 10 mm below 1 m, scale × 1 % beyond.
+  RoomSceneConfig c;
+  c.depth_m = 1.0;
+  c.laser_to_back_wall_m = 0.3;
+  c.width_m = 6.0;
+  c.range_noise_scale = 0.5;
+  c.noise_seed = 3;
+  RoomScene near_wall(c);
+  RoomSceneConfig far = c;
+  far.depth_m = 6.0;
+  far.ellipses.push_back(*parse_ellipse("2.5,0,90,0.25,0.15"));
+  RoomScene body(far);
+  std::vector<std::uint16_t> ranges(kUrg04lxStepCount);
+  double sum_n = 0, sum2_n = 0, sum_f = 0, sum2_f = 0;
+  const int n = 2000;
+  std::uint16_t first = 0;
+  for (int k = 0; k < n; ++k) {
+    near_wall.fill(ranges, Nanos{0});
+    const double rn = ranges[kUrg04lxFrontStep];
+    if (k == 0) first = ranges[kUrg04lxFrontStep];
+    sum_n += rn;
+    sum2_n += rn * rn;
+    body.fill(ranges, Nanos{0});
+    const double rf = ranges[kUrg04lxFrontStep];
+    sum_f += rf;
+    sum2_f += rf * rf;
+  }
+  const double mean_n = sum_n / n, sd_n = std::sqrt(sum2_n / n - mean_n * mean_n);
+  const double mean_f = sum_f / n, sd_f = std::sqrt(sum2_f / n - mean_f * mean_f);
+  EXPECT_NEAR(mean_n, 700.0, 0.5);
+  EXPECT_NEAR(sd_n, 5.0, 0.4);  // 0.5 × 10 mm (plus the mm quantisation, ≈ 0.3 mm)
+  EXPECT_NEAR(mean_f, 2350.0, 1.0);
+  EXPECT_NEAR(sd_f, 0.5 * 0.01 * 2350.0, 0.8);
+  // The same seed gives the same ranges; exact ranges stay available.
+  RoomScene again(c);
+  again.fill(ranges, Nanos{0});
+  EXPECT_EQ(ranges[kUrg04lxFrontStep], first);
+  EXPECT_EQ(near_wall.step_range_mm(kUrg04lxFrontStep), 700);
+}
+
+TEST(RoomScene, SetEllipsesMovesThePeople) {
+  RoomSceneConfig c;
+  RoomScene scene(c);
+  const std::vector<SceneEllipse> one{*parse_ellipse("1.5,0,90,0.25,0.15")};
+  scene.set_ellipses(one);
+  EXPECT_EQ(scene.step_range_mm(kUrg04lxFrontStep), 1350);
+  scene.set_ellipses({});
+  EXPECT_EQ(scene.step_range_mm(kUrg04lxFrontStep), 3700);
+}
 
 TEST(RoomScene, RayCastsWallsAndEllipses) {
   RoomSceneConfig c;
