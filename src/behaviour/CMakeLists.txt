@@ -2,5 +2,5 @@
 # Plain inputs and outputs only (observations, commands, records): nothing here needs tracking,
 # vision or output yet, so it links core alone (floors: core ← … ← behaviour).
 eyecontact_module(behaviour
-  SOURCES srm.cpp method_table.cpp fsm.cpp states.cpp
+  SOURCES srm.cpp method_table.cpp fsm.cpp states.cpp motion_plan.cpp
   DEPENDS eyecontact::core yaml-cpp fmt::fmt)

@@ -29,6 +29,13 @@ constexpr std::array<std::pair<std::string_view, Situation>, 5> kSituations{{
 constexpr std::array<std::pair<std::string_view, Situation>, 4> kScriptedSituations{{
     {"CFOV", Situation::CFOV}, {"NPFOV", Situation::NPFOV}, {"FPFOV", Situation::FPFOV},
     {"OFOV", Situation::OFOV}}};
+constexpr std::array<std::pair<std::string_view, HeadInput>, 3> kHeadInputs{{
+    {"camera", HeadInput::kCamera}, {"udp", HeadInput::kUdp}, {"none", HeadInput::kNone}}};
+constexpr std::array<std::pair<std::string_view, FaceDetectorKind>, 3> kFaceDetectors{{
+    {"blazeface", FaceDetectorKind::kBlazeFace}, {"haar", FaceDetectorKind::kHaar},
+    {"lbp", FaceDetectorKind::kLbp}}};
+constexpr std::array<std::pair<std::string_view, LandmarkKind>, 2> kLandmarkKinds{{
+    {"dlib68", LandmarkKind::kDlib68}, {"keypoints", LandmarkKind::kKeypoints}}};
 
 template <class E, std::size_t N>
 std::string_view name_of(const std::array<std::pair<std::string_view, E>, N>& table, E e) {
@@ -121,6 +128,38 @@ std::string check_port(std::string_view s) {
   return "allowed: an absolute device path, none, or tcp:HOST:PORT";
 }
 
+// An X display name: none, or [host]:display[.screen] (e.g. ":0", ":1.0", "proj:0").
+std::string check_display(std::string_view s) {
+  if (s == "none") return {};
+  const auto colon = s.rfind(':');
+  const std::string_view number = colon == std::string_view::npos ? s : s.substr(colon + 1);
+  const bool digits = !number.empty() && number.find_first_not_of("0123456789.") ==
+                                             std::string_view::npos && number.front() != '.';
+  if (colon == std::string_view::npos || !digits)
+    return "allowed: none, or an X display such as :0 or :1.0";
+  return {};
+}
+
+std::string check_not_empty(std::string_view s) {
+  return s.empty() ? "must not be empty" : std::string{};
+}
+
+// A dotted-quad IPv4 address (the UDP head input binds one address).
+std::string check_ipv4(std::string_view s) {
+  int parts = 0;
+  std::size_t i = 0;
+  while (i <= s.size()) {
+    const std::size_t dot = std::min(s.find('.', i), s.size());
+    const std::string_view part = s.substr(i, dot - i);
+    if (part.empty() || part.size() > 3 || part.find_first_not_of("0123456789") != part.npos ||
+        std::stoi(std::string(part)) > 255)
+      return "allowed: an IPv4 address such as 127.0.0.1 or 0.0.0.0";
+    ++parts;
+    i = dot + 1;
+  }
+  return parts == 4 ? std::string{} : "allowed: an IPv4 address such as 127.0.0.1 or 0.0.0.0";
+}
+
 template <class V>
 void pose2(V& v, const char* key, Pose2& p, const char* doc) {
   v.section(key, doc, [&] {
@@ -207,15 +246,198 @@ void describe(V& v, Config& c) {
     v.angle_deg("max_turn_rate_deg_s", c.body.max_turn_rate_rad_s, 1.0, 720.0,
                 "bounded turn rate of a body (deg/s)");
   });
+  v.section("vision", "head pose (HDTM) and frontal faces (FDM), issue 5", [&] {
+    VisionConfig& vc = c.vision;
+    v.choice("source", vc.source, kHeadInputs,
+             "head observations: the camera pipeline, UDP datagrams, or none");
+    v.section("camera", "the person-facing camera (pose in the room: frames.camera)", [&] {
+      v.text("device", vc.camera.device,
+             "V4L2 device, camera index, video file, or image sequence (printf pattern)",
+             check_not_empty);
+      v.integer("width_px", vc.camera.width_px, 64, 4096, "requested frame width");
+      v.integer("height_px", vc.camera.height_px, 48, 4096, "requested frame height");
+      v.number("fps", vc.camera.fps, 1.0, 240.0, "Hz", "requested frame rate");
+      v.angle_deg("hfov_deg", vc.camera.hfov_rad, 10.0, 170.0,
+                  "horizontal field of view, used when fx_px is 0");
+      v.number("fx_px", vc.camera.fx_px, 0.0, 100000.0, "px", "focal length x (0: from hfov)");
+      v.number("fy_px", vc.camera.fy_px, 0.0, 100000.0, "px", "focal length y (0: = fx)");
+      v.number("cx_px", vc.camera.cx_px, 0.0, 10000.0, "px", "principal point x (0: centre)");
+      v.number("cy_px", vc.camera.cy_px, 0.0, 10000.0, "px", "principal point y (0: centre)");
+      v.angle_deg("pitch_deg", vc.camera.pitch_rad, -90.0, 90.0, "camera tilt, positive up");
+      v.number("reconnect_interval_s", vc.camera.reconnect_interval_s, 0.05, 60.0, "s",
+               "how often a lost camera is reopened");
+    });
+    v.choice("detector", vc.detector, kFaceDetectors, "face detector of the head tracker");
+    v.choice("landmarks", vc.landmarks, kLandmarkKinds,
+             "dlib68 (fine, non-commercial model) or keypoints (BlazeFace only, coarse)");
+    v.boolean("profile_fallback", vc.profile_fallback,
+              "profile cascade around a lost face (coarse wide yaw)");
+    v.section("models", "model files (tools/fetch-models, tools/install-deps)", [&] {
+      v.text("blazeface", vc.models.blazeface, "BlazeFace front 128x128 ONNX", check_not_empty);
+      v.text("dlib68", vc.models.dlib68, "dlib 68-point shape predictor", check_not_empty);
+      v.text("haar", vc.models.haar, "Haar frontal-face cascade", check_not_empty);
+      v.text("lbp", vc.models.lbp, "LBP frontal-face cascade", check_not_empty);
+      v.text("profile", vc.models.profile, "profile-face cascade", check_not_empty);
+    });
+    v.number("score_threshold", vc.score_threshold, 0.05, 0.999, "",
+             "BlazeFace detection score threshold");
+    v.integer("min_face_px", vc.min_face_px, 12, 2000, "smallest face box, pixels");
+    v.number("roi_scale", vc.roi_scale, 1.2, 5.0, "", "tracking region, times the last face box");
+    v.integer("hold_frames", vc.hold_frames, 0, 300,
+              "frames a lost head is held before it is reported not visible");
+    v.angle_deg("wide_yaw_deg", vc.wide_yaw_rad, 10.0, 90.0,
+                "beyond this |yaw| the pose is reported coarse");
+    v.number("filter_min_cutoff_hz", vc.filter_min_cutoff_hz, 0.01, 100.0, "Hz",
+             "One-Euro filter: cut-off at rest");
+    v.number("filter_beta", vc.filter_beta, 0.0, 100.0, "", "One-Euro filter: speed coefficient");
+    v.section("udp", "head-pose datagrams from another tracker (vision.source: udp)", [&] {
+      v.text("bind", vc.udp.bind, "IPv4 address to listen on", check_ipv4);
+      v.integer("port", vc.udp.port, 1, 65535, "UDP port");
+    });
+    v.section("fdm", "frontal-face detection on the forehead camera (FDM)", [&] {
+      v.text("device", vc.fdm.device, "forehead camera (as vision.camera.device), or none",
+             check_not_empty);
+      v.choice("detector", vc.fdm.detector, kFaceDetectors,
+               "blazeface (with pose thresholds) or the paper's haar cascade");
+      v.angle_deg("hfov_deg", vc.fdm.hfov_rad, 10.0, 170.0, "forehead camera field of view");
+      v.angle_deg("max_yaw_deg", vc.fdm.max_yaw_rad, 1.0, 90.0,
+                  "frontal: |yaw| relative to the line of sight");
+      v.angle_deg("max_pitch_deg", vc.fdm.max_pitch_rad, 1.0, 90.0,
+                  "frontal: |pitch| relative to the line of sight");
+      v.integer("on_frames", vc.fdm.on_frames, 1, 300, "frontal frames before a face looks");
+      v.integer("off_frames", vc.fdm.off_frames, 1, 300, "other frames before it stops");
+    });
+  });
+  v.section("output", "the robot's eyes (EBM) and speech (RT)", [&] {
+    v.section("eyes", "CG eyes for the projector (EBM, paper §4.3)", [&] {
+      v.text("display", c.output.eyes.display,
+             "X display of the full-screen eye window, or none (headless)", check_display);
+      v.integer("width_px", c.output.eyes.width_px, 64, 7680, "frame width (projector)");
+      v.integer("height_px", c.output.eyes.height_px, 64, 4320, "frame height (projector)");
+      v.number("fps", c.output.eyes.fps, 1.0, 120.0, "Hz", "render rate of the eyes");
+      v.boolean("record_video", c.output.eyes.record_video,
+                "record eyes.avi (MJPG) into the session folder");
+      v.boolean("mirror", c.output.eyes.mirror, "mirror left-right (rear projection)");
+      v.angle_deg("max_eye_turn_deg", c.output.eyes.max_eye_turn_rad, 1.0, 90.0,
+                  "gaze beyond this is clamped (paper Table 1: ±90°)");
+      v.number("blink_rate_hz", c.output.eyes.blink_rate_hz, 0.2, 5.0, "Hz",
+               "blinks per second while blinking (paper: 1/s)");
+      v.number("blink_duration_s", c.output.eyes.blink_duration_s, 0.1, 60.0, "s",
+               "length of a BLINK action (paper: about 3 s)");
+    });
+    v.section("speech", "the reference term (RT) through espeak-ng", [&] {
+      v.text("text", c.output.speech.text, "what RT says (paper: \"excuse me\")");
+      v.text("voice", c.output.speech.voice, "espeak-ng voice, e.g. en-us, en-gb, ja");
+      v.integer("rate_wpm", c.output.speech.rate_wpm, 80, 450, "speaking rate (words/min)");
+      v.boolean("playback", c.output.speech.playback,
+                "also play to the sound device (a WAV is always written)");
+      v.text("device", c.output.speech.device, "ALSA PCM used for playback");
+    });
+  });
+  v.section("srm", "situation recognition (SRM, paper §4.2)", [&] {
+    v.angle_deg("cfov_alpha_max_deg", c.srm.cfov_alpha_max_rad, 0.0, 90.0,
+                "CFOV when |alpha| is at most this (deg)");
+    v.angle_deg("npfov_alpha_max_deg", c.srm.npfov_alpha_max_rad, 0.0, 180.0,
+                "NPFOV when |alpha| is at most this (deg)");
+    v.angle_deg("fpfov_alpha_max_deg", c.srm.fpfov_alpha_max_rad, 0.0, 180.0,
+                "FPFOV when |alpha| is at most this (deg)");
+    v.angle_deg("beta_max_deg", c.srm.beta_max_rad, 0.0, 90.0,
+                "|beta| (pitch off the robot) allowed for CFOV, NPFOV, FPFOV (deg)");
+    v.angle_deg("ofov_theta_min_deg", c.srm.ofov_theta_min_rad, 0.0, 180.0,
+                "OFOV when the body is turned away from the robot beyond this (deg)");
+    v.integer("debounce_frames", c.srm.debounce_frames, 1, 3000,
+              "frames a situation must persist before it is recognised (paper: 30)");
+    v.number("head_timeout_s", c.srm.head_timeout_s, 0.01, 60.0, "s",
+             "a head observation older than this counts as not visible");
+    v.number("body_timeout_s", c.srm.body_timeout_s, 0.01, 60.0, "s",
+             "a body estimate older than this counts as absent");
+  });
+  v.section("behaviour", "the eye-contact state machine (ECM, paper §4.3, §6.4)", [&] {
+    v.text("methods_file", c.behaviour.methods_file,
+           "YAML file of extra or changed methods; none = the built-in M1-M4");
+    v.number("response_wait_s", c.behaviour.response_wait_s, 0.1, 60.0, "s",
+             "wait for a gaze crossing after each action (paper: about 4 s)");
+    v.number("action_timeout_s", c.behaviour.action_timeout_s, 0.1, 60.0, "s",
+             "an action without completion feedback ends after this");
+    v.angle_deg("ht_speed_deg_s", c.behaviour.ht_speed_rad_s, 1.0, 300.0,
+                "head turn speed (paper: 120 deg/s)");
+    v.angle_deg("hs_amplitude_deg", c.behaviour.hs_amplitude_rad, 1.0, 90.0,
+                "head shake amplitude either side (paper: 30 deg)");
+    v.angle_deg("hs_speed_deg_s", c.behaviour.hs_speed_rad_s, 1.0, 300.0,
+                "head shake speed (paper: 240 deg/s)");
+    v.angle_deg("away_speed_deg_s", c.behaviour.away_speed_rad_s, 1.0, 300.0,
+                "speed of the turn away after an episode (deg/s)");
+    v.angle_deg("rest_pan_deg", c.behaviour.rest_pan_rad, -159.0, 159.0,
+                "the rest direction, pan relative to frames.robot_head (deg)");
+    v.angle_deg("arrive_tolerance_deg", c.behaviour.arrive_tolerance_rad, 0.01, 20.0,
+                "a head motion's waypoint counts as reached within this (deg)");
+    v.number("gaze_end_timeout_s", c.behaviour.gaze_end_timeout_s, 0.1, 600.0, "s",
+             "the episode record waits at most this for the gaze to end");
+  });
   v.section("sim", "simulation (--sim) only", [&] {
     v.integer("seed", c.sim.seed, std::uint64_t{0}, std::uint64_t{std::numeric_limits<std::int64_t>::max()},
               "random seed: the same seed gives the same session");
     v.choice("situation", c.sim.situation, kScriptedSituations,
              "painting group the virtual participant attends to");
-    pose2(v, "person", c.sim.person, "the seated person the laser emulator sees (room frame)");
+    pose2(v, "person", c.sim.person,
+          "the participant's seat: position and the direction the seated person faces");
+    pose2(v, "static_head", c.sim.static_head, "the static robot head (SR, paper §6.2)");
     v.number("room_depth_m", c.sim.room_depth_m, 1.0, 20.0, "m", "emulated room, along x");
     v.number("room_width_m", c.sim.room_width_m, 1.0, 20.0, "m", "emulated room, along y");
     v.number("homing_s", c.sim.homing_s, 0.0, 60.0, "s", "PTU emulator power-up homing time");
+    v.section("paintings", "P1-P7 on an arc around the seat (paper §6.2)", [&] {
+      SimPaintingsConfig& pc = c.sim.paintings;
+      v.number("distance_m", pc.distance_m, 0.5, 10.0, "m", "from the participant's head");
+      v.number("height_m", pc.height_m, 0.5, 3.0, "m", "centre height of the paintings");
+      static constexpr std::array<const char*, SimPaintingsConfig::kCount> kKeys{
+          "p1_deg", "p2_deg", "p3_deg", "p4_deg", "p5_deg", "p6_deg", "p7_deg"};
+      for (std::size_t i = 0; i < kKeys.size(); ++i)
+        v.angle_deg(kKeys[i], pc.bearing_rad[i], -180.0, 180.0,
+                    "bearing from the seat, CCW from the seat's facing (the person's left > 0)");
+    });
+    v.section("participant", "the virtual participant (SPEC \"The virtual participant\")", [&] {
+      SimParticipantConfig& pc = c.sim.participant;
+      v.number("eye_height_m", pc.eye_height_m, 0.5, 2.5, "m", "seated eye height");
+      v.angle_deg("head_turn_max_deg", pc.head_turn_max_rad, 0.0, 120.0,
+                  "head turn relative to the body; the body turns for targets beyond");
+      v.angle_deg("head_speed_deg_s", pc.head_speed_rad_s, 10.0, 1000.0, "head turn rate (deg/s)");
+      v.angle_deg("body_speed_deg_s", pc.body_speed_rad_s, 5.0, 720.0, "body turn rate (deg/s)");
+      v.number("dwell_mean_s", pc.dwell_mean_s, 0.1, 600.0, "s", "time on one painting: mean");
+      v.number("dwell_sd_s", pc.dwell_sd_s, 0.0, 600.0, "s", "… standard deviation");
+      v.number("dwell_min_s", pc.dwell_min_s, 0.0, 600.0, "s", "… shortest");
+      v.number("latency_mean_s", pc.latency_mean_s, 0.0, 10.0, "s",
+               "action onset to the start of the turn toward the robot: mean");
+      v.number("latency_sd_s", pc.latency_sd_s, 0.0, 10.0, "s", "… standard deviation");
+      v.number("latency_min_s", pc.latency_min_s, 0.0, 10.0, "s", "… shortest");
+      v.number("latency_max_s", pc.latency_max_s, 0.0, 10.0, "s", "… longest");
+      v.number("gaze_mean_s", pc.gaze_mean_s, 0.05, 60.0, "s",
+               "gaze at the robot without a blink: mean (paper Table 3, M3)");
+      v.number("gaze_sd_s", pc.gaze_sd_s, 0.0, 60.0, "s", "… standard deviation");
+      v.number("gaze_blink_mean_s", pc.gaze_blink_mean_s, 0.05, 60.0, "s",
+               "gaze when the robot blinks during it: mean (Table 3, M4)");
+      v.number("gaze_blink_sd_s", pc.gaze_blink_sd_s, 0.0, 60.0, "s", "… standard deviation");
+    });
+    v.section("response", "p(response | action, situation), each given the earlier failed", [&] {
+      static constexpr std::array<std::array<const char*, 4>, 4> kKeys{{
+          {"ht_cfov", "ht_npfov", "ht_fpfov", "ht_ofov"},
+          {"hs_cfov", "hs_npfov", "hs_fpfov", "hs_ofov"},
+          {"rt_cfov", "rt_npfov", "rt_fpfov", "rt_ofov"},
+          {"blink_cfov", "blink_npfov", "blink_fpfov", "blink_ofov"}}};
+      for (std::size_t a = 0; a < kKeys.size(); ++a)
+        for (std::size_t s = 0; s < kKeys[a].size(); ++s)
+          v.number(kKeys[a][s], c.sim.response.probability[a][s], 0.0, 1.0, "",
+                   "probability of a response");
+    });
+    v.section("head_tracker", "the simulated head tracker (paper Table 1)", [&] {
+      SimHeadTrackerConfig& hc = c.sim.head_tracker;
+      v.angle_deg("noise_deg", hc.noise_rad, 0.0, 45.0, "sigma of the yaw, pitch, roll errors");
+      v.number("noise_correlation_s", hc.noise_correlation_s, 0.0, 60.0, "s",
+               "correlation time of the errors (0 = white)");
+      v.number("position_noise_m", hc.position_noise_m, 0.0, 1.0, "m",
+               "sigma of the position errors");
+      v.angle_deg("lost_beyond_deg", hc.lost_beyond_rad, 1.0, 180.0,
+                  "|yaw| relative to the camera beyond which the head is lost");
+    });
   });
 }
 

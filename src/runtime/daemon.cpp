@@ -13,6 +13,11 @@
 #include "eyecontact/core/record_writer.hpp"
 #include "eyecontact/core/sha256.hpp"
 #include "eyecontact/core/version.hpp"
+#include "eyecontact/behaviour/method_table.hpp"
+#include "eyecontact/behaviour/srm.hpp"
+#include "eyecontact/output/eye_display.hpp"
+#include "eyecontact/output/speaker.hpp"
+#include "eyecontact/runtime/behaviour.hpp"
 #include "eyecontact/runtime/daemon_tick.hpp"
 #include "eyecontact/runtime/devices.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
@@ -87,6 +92,21 @@ int run_daemon(const DaemonOptions& o) {
     cfg = effective_config(o, &source);
   } catch (const ConfigError& e) {
     std::cerr << "eyecontactd: invalid configuration:\n" << e.what() << "\n";
+    return kExitConfig;
+  }
+  // The study condition's method: built in (M1–M4), or from behaviour.methods_file.
+  MethodTable methods = default_method_table();
+  try {
+    if (cfg.behaviour.methods_file != "none")
+      methods = load_method_table_file(cfg.behaviour.methods_file);
+  } catch (const ConfigError& e) {
+    std::cerr << "eyecontactd: invalid methods file (behaviour.methods_file):\n" << e.what() << "\n";
+    return kExitConfig;
+  }
+  const MethodSpec* method = methods.find(to_string(cfg.session.condition));
+  if (method == nullptr) {
+    std::cerr << "eyecontactd: session.condition " << to_string(cfg.session.condition)
+              << " names no method\n";
     return kExitConfig;
   }
   const std::string effective = emit_config(cfg);
@@ -206,8 +226,46 @@ int run_daemon(const DaemonOptions& o) {
       return kExitCantCreate;
     }
   }
-  Pipeline pipeline(cfg.queues, devices ? devices->components() : Components{}, session_clock,
-                    records.get(), origin);
+  // SRM (its own thread), speech and eyes (their own threads; not in fast lockstep, where
+  // speech is synthesised in the loop and the eyes are off).
+  Srm srm(srm_params_from(cfg));
+  Components components = devices ? devices->components() : Components{};
+  components.srm = &srm;
+  std::unique_ptr<output::Speaker> speaker;
+  std::unique_ptr<output::EyeDisplay> eyes;
+  try {
+    output::SpeakerParams sp;
+    sp.wav_dir = folder.string();
+    sp.voice = cfg.output.speech.voice;
+    sp.rate_wpm = cfg.output.speech.rate_wpm;
+    sp.playback = cfg.output.speech.playback && !fast;
+    sp.device = cfg.output.speech.device;
+    sp.pace_without_playback = !fast;
+    speaker = std::make_unique<output::Speaker>(sp, steady);
+    speaker->start();
+  } catch (const std::exception& e) {
+    log->critical("speech: {}", e.what());
+    records->stop();
+    logging::shutdown();
+    std::cerr << "eyecontactd: output.speech: " << e.what() << "\n";
+    return kExitConfig;
+  }
+  if (!fast) {
+    output::EyeDisplayParams ep;
+    ep.renderer.width_px = cfg.output.eyes.width_px;
+    ep.renderer.height_px = cfg.output.eyes.height_px;
+    ep.renderer.max_eye_turn_rad = cfg.output.eyes.max_eye_turn_rad;
+    ep.renderer.mirror = cfg.output.eyes.mirror;
+    ep.blink.rate_hz = cfg.output.eyes.blink_rate_hz;
+    ep.blink.duration_s = cfg.output.eyes.blink_duration_s;
+    ep.fps = cfg.output.eyes.fps;
+    ep.display = cfg.output.eyes.display;
+    if (cfg.output.eyes.record_video) ep.video_path = (folder / "eyes.avi").string();
+    eyes = std::make_unique<output::EyeDisplay>(ep, steady);
+    eyes->start();
+  }
+  Pipeline pipeline(cfg.queues, components, session_clock, records.get(), origin,
+                    from_seconds(1.0 / cfg.loop.rate_hz));
   if (!fast) pipeline.start_threads();
   log->info("session {} ({}, {}{}), folder {}", session_id, to_string(info.condition),
             o.sim ? "simulation" : "robot", fast ? ", fast lockstep" : "", folder.string());
@@ -226,6 +284,9 @@ int run_daemon(const DaemonOptions& o) {
   TickLoop loop(session_clock, {from_seconds(1.0 / cfg.loop.rate_hz),
                                 from_seconds(cfg.loop.overrun_warn_interval_s)});
   Session session(info, pipeline.channels(), *records, origin);
+  Behaviour behaviour(cfg, *method, pipeline.channels(), *records,
+                      BehaviourPorts{speaker.get(), eyes.get(), fast}, origin);
+  session.attach(&behaviour);
   SystemdNotifier notifier;
   DaemonTick body(session, pipeline, loop, notifier, *records, fast);
   notifier.ready();
@@ -254,6 +315,8 @@ int run_daemon(const DaemonOptions& o) {
     }
   }
   pipeline.stop_threads();
+  if (eyes) eyes->stop();
+  if (speaker) speaker->stop();
   devices.reset();  // drivers close their links (QT to the laser), emulators go away
   const LoopStats& ls = loop.stats();
   const Channels& ch = pipeline.channels();

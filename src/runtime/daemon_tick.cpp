@@ -19,6 +19,7 @@ void DaemonTick::update(Nanos now) { session_.update(now); }
 
 void DaemonTick::write(Nanos now) {
   session_.write(now);
+  if (!lockstep_) pipeline_.channels().srm_bell.ring();  // one SRM frame per tick
   notifier_.watchdog_if_due(steady_.now());
   if (now - last_stats_ >= kStatsInterval) {
     last_stats_ = now;

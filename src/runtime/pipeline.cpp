@@ -1,8 +1,10 @@
 #include "eyecontact/runtime/pipeline.hpp"
 
 #include <exception>
+#include <limits>
 
 #include "eyecontact/core/logging.hpp"
+#include "eyecontact/behaviour/srm.hpp"
 #include "eyecontact/core/record.hpp"
 #include "eyecontact/runtime/realtime.hpp"
 
@@ -110,9 +112,12 @@ class CameraCaptureStage final : public Stage {
 
 class SrmStage final : public Stage {
  public:
-  SrmStage(Channels& ch, SituationRecognizer* srm) : ch_(ch), srm_(srm) {}
+  SrmStage(Channels& ch, SituationRecognizer* srm, RecordSink* records, Nanos origin, Nanos frame)
+      : ch_(ch), srm_(srm), records_(records), origin_(origin), frame_(frame) {}
   std::string_view name() const override { return "srm"; }
   Doorbell& bell() override { return ch_.srm_bell; }
+  // Observations as they come; one estimate (one debounce frame, paper §4.2) per loop frame:
+  // the loop rings the bell every tick, lockstep calls this once per tick.
   std::size_t step(Nanos now) override {
     std::size_t n = 0;
     while (ch_.bodies_to_srm.try_pop(bodies_)) {
@@ -123,15 +128,32 @@ class SrmStage final : public Stage {
       ++n;
       if (srm_) srm_->on_head(head_);
     }
-    if (n > 0 && srm_) ch_.situation.publish(srm_->estimate(now));
+    if (srm_ && now >= next_frame_) {
+      // A late wake-up does not make up frames; an early one waits (90 % of a frame).
+      next_frame_ = now + frame_ * 9 / 10;
+      estimate_ = srm_->estimate(now);
+      ch_.situation.publish(estimate_);
+      if (records_) {
+        SituationEstimate e = estimate_;
+        e.stamp = now - origin_;  // records speak session time
+        recorder_.observe(e, *records_);
+      }
+      ++n;
+    }
     return n;
   }
 
  private:
   Channels& ch_;
   SituationRecognizer* srm_;
+  RecordSink* records_;
+  Nanos origin_;
+  Nanos frame_;
+  Nanos next_frame_{std::numeric_limits<std::int64_t>::min()};
   BodySet bodies_;
   HeadObservation head_;
+  SituationEstimate estimate_;
+  SituationRecorder recorder_;
 };
 
 class PtuDriverStage final : public Stage {
@@ -209,14 +231,14 @@ void Worker::run() {
 }
 
 Pipeline::Pipeline(const QueueConfig& queues, Components components, const Clock& clock,
-                   RecordSink* records, Nanos origin)
+                   RecordSink* records, Nanos origin, Nanos frame)
     : channels_(queues), components_(components), clock_(clock) {
   // Data-flow order: sources first, so that lockstep mode moves a scan through in one tick.
   stages_[0] = std::make_unique<LaserCaptureStage>(channels_, components_.laser);
   stages_[1] = std::make_unique<CameraCaptureStage>(channels_, components_.head);
   stages_[2] = std::make_unique<ParticleFilterStage>(channels_, components_.body_tracker, records,
                                                      origin);
-  stages_[3] = std::make_unique<SrmStage>(channels_, components_.srm);
+  stages_[3] = std::make_unique<SrmStage>(channels_, components_.srm, records, origin, frame);
   stages_[4] = std::make_unique<PtuDriverStage>(channels_, components_.ptu);
 }
 

@@ -1,6 +1,8 @@
 #include "eyecontact/runtime/session.hpp"
 
 #include "eyecontact/core/record.hpp"
+#include "eyecontact/runtime/behaviour.hpp"
+#include "eyecontact/runtime/signals.hpp"
 
 namespace eyecontact {
 
@@ -11,6 +13,7 @@ void Session::read(Nanos) {
   if (channels_.bodies.take(bodies_)) world_.bodies = bodies_;
   if (channels_.heads.take(head_)) world_.head = head_;
   if (channels_.situation.take(situation_)) world_.situation = situation_;
+  if (channels_.gaze.take(gaze_)) world_.gaze = gaze_;
   fresh_ptu_ = channels_.ptu_state.take(ptu_);
   if (fresh_ptu_) world_.ptu = ptu_;
 }
@@ -19,6 +22,7 @@ void Session::update(Nanos now) {
   // 1 ms of tolerance: 1/30 s is not a whole number of nanoseconds, so 600 periods of 33.333333 ms
   // end 200 ns before 20 s; without it a fast session would run one tick too many.
   if (now - origin_ + std::chrono::milliseconds(1) >= info_.duration) done_ = true;
+  if (behaviour_ != nullptr) behaviour_->tick(now, world_, take_operator_override());
 }
 
 void Session::write(Nanos now) {

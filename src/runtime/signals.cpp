@@ -9,6 +9,16 @@ std::atomic<int> g_signal{0};
 static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
               "the signal handler needs lock-free atomics");
 
+std::atomic<int> g_override{0};  // 0 none, 1 force-next, 2 abort
+
+extern "C" void on_operator_signal(int sig) {
+  const int want = sig == SIGUSR2 ? 2 : 1;
+  int cur = g_override.load(std::memory_order_relaxed);
+  while (cur < want &&
+         !g_override.compare_exchange_weak(cur, want, std::memory_order_relaxed)) {
+  }
+}
+
 extern "C" void on_stop_signal(int sig) {
   g_signal.store(sig, std::memory_order_relaxed);
   g_stop.store(true, std::memory_order_relaxed);
@@ -22,16 +32,31 @@ void install_stop_signals() {
   sa.sa_flags = 0;  // no SA_RESTART: the loop's sleep returns at once with EINTR
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);
+  struct sigaction op {};
+  op.sa_handler = on_operator_signal;
+  sigemptyset(&op.sa_mask);
+  op.sa_flags = SA_RESTART;
+  sigaction(SIGUSR1, &op, nullptr);
+  sigaction(SIGUSR2, &op, nullptr);
   struct sigaction ign {};
   ign.sa_handler = SIG_IGN;
   sigaction(SIGPIPE, &ign, nullptr);
 }
 
 std::atomic<bool>& stop_flag() { return g_stop; }
+
+OperatorOverride take_operator_override() {
+  switch (g_override.exchange(0, std::memory_order_relaxed)) {
+    case 1: return OperatorOverride::kForceNext;
+    case 2: return OperatorOverride::kAbort;
+    default: return OperatorOverride::kNone;
+  }
+}
 int stop_signal() { return g_signal.load(std::memory_order_relaxed); }
 void request_stop() { g_stop.store(true, std::memory_order_relaxed); }
 void reset_stop() {
   g_stop.store(false);
+  g_override.store(0);
   g_signal.store(0);
 }
 

@@ -31,3 +31,19 @@ endif()
 eyecontact_test(test_track SOURCES test_track.cpp DEPENDS eyecontact::devices eyecontact::tracking nlohmann_json::nlohmann_json LABELS integration)
 target_compile_definitions(test_track PRIVATE EYECONTACT_PATH="$<TARGET_FILE:eyecontact>")
 add_dependencies(test_track eyecontact)
+
+# `eyecontact head` on packaged photos (issue 5): JSON faces, no face, a missing model.
+add_test(NAME eyecontact_head_json
+         COMMAND $<TARGET_FILE:eyecontact> head --json
+                 --config ${PROJECT_SOURCE_DIR}/tests/data/vision-defaults.yaml
+                 /usr/share/matplotlib/mpl-data/sample_data/grace_hopper.jpg
+                 /usr/lib/python3/dist-packages/skimage/data/coffee.png
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(eyecontact_head_json PROPERTIES LABELS integration
+  PASS_REGULAR_EXPRESSION "grace_hopper.jpg\",\"width\":512,\"height\":600,\"faces\":\\[{\"box\":[^\n]*\"quality\":\"fine\",\"yaw_deg\":[^\n]*\"frontal\":true[^\n]*\n[^\n]*coffee.png\",\"width\":600,\"height\":400,\"faces\":\\[\\]}")
+add_test(NAME eyecontact_head_missing_model
+         COMMAND $<TARGET_FILE:eyecontact> head --config ${PROJECT_SOURCE_DIR}/tests/data/vision-missing-model.yaml
+                 /usr/share/matplotlib/mpl-data/sample_data/grace_hopper.jpg
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(eyecontact_head_missing_model PROPERTIES LABELS integration
+  PASS_REGULAR_EXPRESSION "vision.models.blazeface: model file 'models/not-fetched/blazeface.onnx' not found.*tools/fetch-models")

@@ -4,6 +4,7 @@
 // (the effective config copied into each session folder) walk. Defaults are the member
 // initialisers below; config/eyecontact.yaml and config/sim.yaml document every key.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -86,21 +87,187 @@ struct BodyConfig {
   double shoulder_semi_axis_m = 0.23;   // half shoulder width of an adult
   double depth_semi_axis_m = 0.12;      // half chest depth
   double sigma_d_m = 0.03;              // α = exp(−d_max²/σ_d), σ_d = sigma_d_m²
-  int particles = 300;
+  int particles = 600;
   int max_tracks = 2;                   // paper Table 1: two people
   int birth_scans = 3;
   int death_misses = 10;
   double max_turn_rate_rad_s = deg_to_rad(120.0);
 };
 
+// HDTM and FDM (paper §4.2, §4.3; issue 5): where head observations come from, the camera
+// pipeline's models and thresholds, the UDP head input, the forehead camera's frontal-face
+// detector. Model files: tools/fetch-models (npm) and tools/install-deps (Debian).
+enum class HeadInput { kCamera, kUdp, kNone };
+enum class FaceDetectorKind { kBlazeFace, kHaar, kLbp };
+enum class LandmarkKind { kDlib68, kKeypoints };
+struct VisionCameraConfig {
+  std::string device = "/dev/video0";  // V4L2 device, camera index, video file or image pattern
+  int width_px = 640;
+  int height_px = 480;
+  double fps = 30.0;                       // paper §4.2: 30 frames/s
+  double hfov_rad = deg_to_rad(60.0);      // used when fx_px is 0 (uncalibrated)
+  double fx_px = 0.0, fy_px = 0.0;         // calibrated focal lengths; 0 = from hfov
+  double cx_px = 0.0, cy_px = 0.0;         // principal point; 0 = image centre
+  double pitch_rad = 0.0;                  // camera tilt, positive up (pose: frames.camera)
+  double reconnect_interval_s = 1.0;
+};
+struct VisionModelsConfig {
+  std::string blazeface = "models/blazeface/face_detection_front_128x128_barracuda.onnx";
+  std::string dlib68 = "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
+  std::string haar = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml";
+  std::string lbp = "/usr/share/opencv4/lbpcascades/lbpcascade_frontalface_improved.xml";
+  std::string profile = "/usr/share/opencv4/haarcascades/haarcascade_profileface.xml";
+};
+struct VisionUdpConfig {
+  std::string bind = "127.0.0.1";  // loopback: only local trackers may send
+  int port = 5005;
+};
+struct FdmConfig {
+  std::string device = "none";                   // forehead camera (as vision.camera.device)
+  FaceDetectorKind detector = FaceDetectorKind::kBlazeFace;
+  double hfov_rad = deg_to_rad(60.0);
+  double max_yaw_rad = deg_to_rad(15.0);         // frontal: |yaw| to the line of sight
+  double max_pitch_rad = deg_to_rad(15.0);
+  int on_frames = 3;                             // debounce: frames before "looks at me"
+  int off_frames = 3;                            // … and before it ends
+};
+struct VisionConfig {
+  HeadInput source = HeadInput::kCamera;
+  VisionCameraConfig camera;
+  FaceDetectorKind detector = FaceDetectorKind::kBlazeFace;
+  LandmarkKind landmarks = LandmarkKind::kDlib68;
+  bool profile_fallback = true;                  // profile cascade when the face is lost
+  VisionModelsConfig models;
+  double score_threshold = 0.75;                 // BlazeFace (MediaPipe's default)
+  int min_face_px = 40;
+  double roi_scale = 2.0;                        // tracking ROI, times the last face box
+  int hold_frames = 3;                           // frames a lost head is held before "not visible"
+  double wide_yaw_rad = deg_to_rad(45.0);        // beyond: the 68-point fit is coarse
+  double filter_min_cutoff_hz = 1.5;             // One-Euro filter
+  double filter_beta = 0.3;
+  VisionUdpConfig udp;
+  FdmConfig fdm;
+};
+
+// EBM (paper §4.3, Table 1): the CG eyes projected on the mask, and their blink.
+struct EyesConfig {
+  std::string display = ":0";      // X display of the projector ("none" = headless)
+  int width_px = 640;              // frame size: the projector's resolution
+  int height_px = 360;
+  double fps = 30.0;               // render rate of the eye thread
+  bool record_video = true;        // eyes.avi (MJPG) in the session folder
+  bool mirror = false;             // mirror left-right (rear projection)
+  double max_eye_turn_rad = deg_to_rad(90.0);  // paper Table 1: eye turn −90°…+90°
+  double blink_rate_hz = 1.0;      // paper Table 1: 1 blink/s
+  double blink_duration_s = 3.0;   // paper §6.4: awareness = blinking "about 3s"
+};
+// RT (paper §4.3): the reference term, spoken by espeak-ng.
+struct SpeechConfig {
+  std::string text = "excuse me";  // paper §4.3
+  std::string voice = "en-us";     // espeak-ng voice name
+  int rate_wpm = 150;              // speaking rate, words per minute
+  bool playback = true;            // also play to the sound device (the WAV is always written)
+  std::string device = "default";  // ALSA PCM for playback
+};
+struct OutputConfig {
+  EyesConfig eyes;
+  SpeechConfig speech;
+};
+
+// SRM (paper §4.2; SPEC "Situation recognition"): the rule thresholds and the debounce.
+struct SrmConfig {
+  double cfov_alpha_max_rad = deg_to_rad(10.0);   // CFOV:  |α| ≤ 10°
+  double npfov_alpha_max_rad = deg_to_rad(70.0);  // NPFOV: 10° < |α| ≤ 70°
+  double fpfov_alpha_max_rad = deg_to_rad(90.0);  // FPFOV: 70° < |α| ≤ 90°
+  double beta_max_rad = deg_to_rad(10.0);         // |β| ≤ 10° for the three above
+  double ofov_theta_min_rad = deg_to_rad(90.0);   // OFOV: the body turned away beyond this
+  int debounce_frames = 30;                       // §4.2: "remains 30 frames"
+  double head_timeout_s = 0.5;                    // older observations count as absent
+  double body_timeout_s = 0.5;
+};
+
+// ECM (paper §4.3, §6.4; SPEC "Behaviour"): the eye-contact state machine and its actions.
+struct BehaviourConfig {
+  std::string methods_file = "none";               // extra/changed methods (YAML); none = M1–M4
+  double response_wait_s = 4.0;                    // §4.3 footnote 1
+  double action_timeout_s = 5.0;                   // an action without completion ends here
+  double ht_speed_rad_s = deg_to_rad(120.0);       // §4.3: HT at 120°/s
+  double hs_amplitude_rad = deg_to_rad(30.0);      // §4.3: HS ±30°
+  double hs_speed_rad_s = deg_to_rad(240.0);       // §4.3: HS at 240°/s
+  double away_speed_rad_s = deg_to_rad(120.0);
+  double rest_pan_rad = 0.0;                       // AWAY: pan relative to frames.robot_head
+  double arrive_tolerance_rad = deg_to_rad(1.0);   // a waypoint is reached within this
+  double gaze_end_timeout_s = 10.0;                // episode written at most this after AWARE
+};
+
+// The virtual room of the paper's experiment (§6.2): seven paintings P1–P7 on an arc around the
+// seated participant, covering about 180° of their view. Bearings are relative to the seat's
+// facing (sim.person yaw), counter-clockwise (toward the person's left) positive. The defaults
+// put P1 next to the moving head (CFOV), P2/P3 in NPFOV, P4/P5 in FPFOV and P6/P7 behind (OFOV)
+// with frames.robot_head at the participant's right (config/sim.yaml), as §6.4(a) observed.
+struct SimPaintingsConfig {
+  static constexpr std::size_t kCount = 7;
+  double distance_m = 2.0;  // from the participant's head
+  double height_m = 1.25;   // centre height: "just above the eye level" (§6.2)
+  std::array<double, kCount> bearing_rad{deg_to_rad(-67.0), deg_to_rad(-35.0),
+                                         deg_to_rad(-10.0), deg_to_rad(6.0),
+                                         deg_to_rad(14.0),  deg_to_rad(75.0),
+                                         deg_to_rad(100.0)};
+};
+
+// The virtual participant's behaviour (SPEC "The virtual participant").
+struct SimParticipantConfig {
+  double eye_height_m = 1.2;                     // seated eye height
+  double head_turn_max_rad = deg_to_rad(45.0);   // head relative to body; beyond, the body turns
+  double head_speed_rad_s = deg_to_rad(180.0);   // peak head turn rate
+  double body_speed_rad_s = deg_to_rad(60.0);    // torso turn rate on the seat
+  double dwell_mean_s = 4.0;                     // time on one painting: N(mean, sd) ≥ min
+  double dwell_sd_s = 1.5;
+  double dwell_min_s = 1.0;
+  double latency_mean_s = 1.0;                   // action onset → start turning to the robot,
+  double latency_sd_s = 0.4;                     //   N(mean, sd) clipped to [min, max]
+  double latency_min_s = 0.5;                    //   (SPEC: about 0.5–2 s)
+  double latency_max_s = 2.0;
+  double gaze_mean_s = 1.1;                      // gaze at the robot without a blink
+  double gaze_sd_s = 0.1;                        //   (paper Table 3, M3: var 0.01)
+  double gaze_blink_mean_s = 2.5;                // … when the robot blinks during the gaze
+  double gaze_blink_sd_s = 0.36;                 //   (Table 3, M4: var 0.13)
+};
+
+// p(the participant responds | action, their situation), each action given that the earlier
+// ones failed (SPEC table, derived from the paper's Table 2). Rows HT, HS, RT, BLINK (the order
+// of behaviour's Action); columns CFOV, NPFOV, FPFOV, OFOV (the order of Situation). RT in CFOV
+// and BLINK as an attention action have no data in the paper: assumed values.
+struct SimResponseConfig {
+  std::array<std::array<double, 4>, 4> probability{{
+      {0.92, 0.84, 0.08, 0.08},  // HT
+      {1.00, 0.50, 0.83, 0.09},  // HS
+      {0.90, 0.00, 0.50, 0.90},  // RT
+      {0.50, 0.10, 0.00, 0.00},  // BLINK
+  }};
+};
+
+// The simulated head tracker (HDTM, paper §4.2 / Table 1: within 3°, ±90° of yaw).
+struct SimHeadTrackerConfig {
+  double noise_rad = deg_to_rad(3.0);     // σ of yaw, pitch and roll errors
+  double noise_correlation_s = 0.3;       // errors are a Gauss–Markov process (0 = white)
+  double position_noise_m = 0.01;         // σ of x, y, z
+  double lost_beyond_rad = deg_to_rad(90.0);  // |yaw| relative to the camera beyond: lost
+};
+
 struct SimConfig {
   std::uint64_t seed = 1;
   Situation situation = Situation::NPFOV;  // which painting group the participant attends to
-  // Until the virtual participant lands: the seated person the laser emulator sees.
+  // The participant's seat: position and the direction the seated person faces.
   Pose2 person{1.2, 0.0, kPi};
+  Pose2 static_head{0.79, -1.13, 0.0};  // the static robot head (SR, §6.2)
   double room_depth_m = 4.0;  // walls of the emulated room, centred on the laser's y
   double room_width_m = 5.0;
   double homing_s = 0.5;      // PTU emulator power-up homing time
+  SimPaintingsConfig paintings;
+  SimParticipantConfig participant;
+  SimResponseConfig response;
+  SimHeadTrackerConfig head_tracker;
 };
 
 struct Config {
@@ -112,6 +279,10 @@ struct Config {
   FramesConfig frames;
   DevicesConfig devices;
   BodyConfig body;
+  VisionConfig vision;
+  OutputConfig output;
+  SrmConfig srm;
+  BehaviourConfig behaviour;
   SimConfig sim;
 };
 

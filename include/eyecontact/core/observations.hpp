@@ -57,6 +57,14 @@ struct SituationEstimate {
   double alpha_rad = 0.0, beta_rad = 0.0, theta_rad = 0.0;
 };
 
+// FDM (paper §4.3): does a face on the forehead camera look at the robot? `crossing` is the
+// debounced verdict ("gaze crossing"), from the forehead-camera pipeline or the simulator.
+struct GazeObservation {
+  Nanos stamp{0};
+  bool crossing = false;
+  double confidence = 0.0;
+};
+
 // What the loop asks of the pan-tilt unit.
 struct PtuCommand {
   enum class Kind : std::uint8_t { kMoveTo, kHalt, kHome };

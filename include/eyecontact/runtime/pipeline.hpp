@@ -47,6 +47,7 @@ struct Channels {
   LatestBox<SituationEstimate> situation;  // srm -> loop
   SpscQueue<PtuCommand> ptu_commands;      // loop -> ptu-driver
   LatestBox<PtuState> ptu_state;           // ptu-driver -> loop
+  LatestBox<GazeObservation> gaze;         // camera-capture (FDM) or the simulator -> loop
 
   Doorbell particle_filter_bell;  // rung when a scan is queued
   Doorbell srm_bell;              // rung when bodies or heads are queued
@@ -101,8 +102,10 @@ class Pipeline {
  public:
   // `records` (optional) receives the records the stages write (`body` from the particle
   // filter), stamped relative to `origin` on the session clock.
+  // `frame`: the loop period, the SRM's debounce frame.
   Pipeline(const QueueConfig& queues, Components components, const Clock& clock,
-           RecordSink* records = nullptr, Nanos origin = Nanos{0});
+           RecordSink* records = nullptr, Nanos origin = Nanos{0},
+           Nanos frame = std::chrono::nanoseconds(33'333'333));
   ~Pipeline();
 
   Channels& channels() { return channels_; }

@@ -32,12 +32,17 @@ struct WorldSnapshot {
   std::optional<HeadObservation> head;
   std::optional<SituationEstimate> situation;
   std::optional<PtuState> ptu;
+  std::optional<GazeObservation> gaze;
 };
+
+class Behaviour;
 
 class Session {
  public:
   Session(SessionInfo info, Channels& channels, RecordSink& records, Nanos origin);
 
+  // The behaviour shell the loop runs after reading (none: the session only records).
+  void attach(Behaviour* behaviour) { behaviour_ = behaviour; }
   void read(Nanos now);
   void update(Nanos now);
   void write(Nanos now);
@@ -56,12 +61,14 @@ class Session {
   RecordSink& records_;
   Nanos origin_;
   WorldSnapshot world_;
+  Behaviour* behaviour_ = nullptr;
   bool done_ = false;
   // Scratch values the latest-value boxes are read into (no allocation in the tick).
   BodySet bodies_;
   HeadObservation head_;
   SituationEstimate situation_;
   PtuState ptu_;
+  GazeObservation gaze_;
   bool fresh_ptu_ = false;
 };
 

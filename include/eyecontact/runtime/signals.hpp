@@ -5,7 +5,15 @@
 
 #include <atomic>
 
+#include "eyecontact/behaviour/fsm.hpp"
+
 namespace eyecontact {
+
+// The operator's control interface (issue 6): SIGUSR1 = force the next action (skip the rest of
+// the running action or wait), SIGUSR2 = abort the episode. `systemctl kill -s SIGUSR1
+// eyecontactd` or `kill -USR2 PID`. Installed with the stop signals.
+// The override raised since the last call (abort wins over force-next), then cleared.
+OperatorOverride take_operator_override();
 
 void install_stop_signals();
 // The flag raised by SIGTERM/SIGINT (and by request_stop()).

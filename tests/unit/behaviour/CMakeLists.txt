@@ -1,5 +1,5 @@
 eyecontact_test(test_behaviour
-  SOURCES test_srm.cpp test_method_table.cpp test_fsm.cpp
+  SOURCES test_srm.cpp test_method_table.cpp test_fsm.cpp test_motion_plan.cpp
   DEPENDS eyecontact::behaviour nlohmann_json::nlohmann_json)
 # Its own binary: it replaces the global operator new.
 eyecontact_test(test_behaviour_no_alloc

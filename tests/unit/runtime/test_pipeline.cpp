@@ -158,12 +158,18 @@ TEST(Pipeline, LockstepMovesAScanThroughEveryStageInOneStep) {
   Channels& ch = p.channels();
   SituationEstimate sit;
   for (int i = 1; i <= 3; ++i) {
+    clock.advance_by(33'333'333ns);
     p.step_all(clock.now());
     ASSERT_TRUE(ch.situation.take(sit));
     EXPECT_EQ(sit.alpha_rad, i);  // scan i reached the SRM in the same step
   }
+  // One SRM estimate (one debounce frame) per loop frame, with or without new input.
   p.step_all(clock.now());
-  EXPECT_FALSE(ch.situation.take(sit));  // the laser has no more scans
+  EXPECT_FALSE(ch.situation.take(sit));  // same frame: no second estimate
+  clock.advance_by(33'333'333ns);
+  p.step_all(clock.now());
+  ASSERT_TRUE(ch.situation.take(sit));  // next frame, no more scans: still a frame
+  EXPECT_EQ(sit.alpha_rad, 3);
 }
 
 }  // namespace

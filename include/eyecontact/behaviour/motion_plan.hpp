@@ -1,0 +1,67 @@
+#pragma once
+// PTUCM's plans (paper §4.3): the FSM's head actions as PTU waypoints. HT and AWAY are one move;
+// HS is centre+amplitude, centre−amplitude, centre. Each tick the loop hands in the latest PTU
+// state; the planner sends the next waypoint once the unit acknowledged the previous one and
+// stopped within tolerance, and reports the FSM command's seq as done after the last. Every
+// waypoint is clamped to the pan limits and the speed limit here — the PTU is never commanded
+// outside them, whatever a plan or a config says (the driver clamps again to what the unit
+// reports). Deterministic, no heap, no clock reads.
+
+#include <array>
+#include <cstdint>
+
+#include "eyecontact/behaviour/commands.hpp"
+#include "eyecontact/core/geometry.hpp"
+#include "eyecontact/core/observations.hpp"
+
+namespace eyecontact {
+
+struct MotionPlanParams {
+  double pan_min_rad = deg_to_rad(-159.0);  // Table 1 (FsmParams has the same)
+  double pan_max_rad = deg_to_rad(159.0);
+  double max_speed_rad_s = deg_to_rad(300.0);
+  double arrive_tolerance_rad = deg_to_rad(1.0);
+};
+
+class MotionPlanner {
+ public:
+  explicit MotionPlanner(MotionPlanParams p = {}) : p_(p) {}
+
+  // Starts the plan of an FSM head command (HT, HS, AWAY); other kinds are ignored. Replaces a
+  // running plan (its seq never completes).
+  void start(const Command& c);
+  // Stops following the plan (operator abort is handled by the FSM's own AWAY; this is for
+  // shutdown).
+  void cancel() { active_ = false; }
+
+  // One tick. `state` is the latest PTU state (null when none has arrived). Returns true with
+  // `out` filled when a PTU command must be sent now.
+  bool tick(const PtuState* state, PtuCommand& out);
+
+  bool active() const { return active_; }
+  // The FSM seq of the last plan that reached its final waypoint (FsmInput::motion_done_seq).
+  std::uint32_t done_seq() const { return done_seq_; }
+  std::size_t waypoint_count() const { return count_; }
+  // Waypoints that ended farther than the tolerance from where they were sent (clamped by the
+  // unit's own limits).
+  std::uint64_t short_stops() const { return short_stops_; }
+  double waypoint_pan_rad(std::size_t i) const { return pan_[i]; }
+
+ private:
+  static constexpr std::size_t kMaxWaypoints = 3;
+
+  MotionPlanParams p_;
+  bool active_ = false;
+  std::uint32_t fsm_seq_ = 0;
+  std::uint32_t done_seq_ = 0;
+  std::array<double, kMaxWaypoints> pan_{};
+  double speed_rad_s_ = 0.0;
+  std::size_t count_ = 0;
+  std::size_t next_ = 0;       // next waypoint to send
+  bool in_flight_ = false;     // a waypoint was sent and has not been reached
+  std::uint32_t ptu_seq_ = 0;  // seq of the PtuCommand in flight (the planner's own counter)
+  std::uint32_t next_ptu_seq_ = 1;
+  std::uint64_t short_stops_ = 0;
+};
+
+}  // namespace eyecontact

@@ -1,0 +1,79 @@
+#pragma once
+// Camera capture on cv::VideoCapture: a V4L2 device (/dev/videoN or an index), a video file, or
+// an image sequence (a printf pattern such as frames/%04d.png). Frames are stamped with the
+// Clock when grab() returns. Live devices: frames missing by their stamps (a gap of more than
+// 1.5 periods) are counted as dropped; a device that stops delivering is closed and reopened
+// every reconnect_interval_s. Files and sequences are paced at the configured fps on the clock (so
+// the daemon sees camera-like timing; a VirtualClock makes that instantaneous) and end once.
+// Threading: one thread (the camera-capture thread) calls everything.
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include <opencv2/core/mat.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "eyecontact/core/clock.hpp"
+
+namespace eyecontact::vision {
+
+struct CaptureOptions {
+  std::string device;
+  int width_px = 640;
+  int height_px = 480;
+  double fps = 30.0;
+  double reconnect_interval_s = 1.0;
+};
+
+struct CapturedFrame {
+  cv::Mat image;  // BGR; reused by the next read() unless cloned
+  Nanos stamp{0};
+  std::uint64_t seq = 0;
+};
+
+struct CaptureStats {
+  std::uint64_t frames = 0;          // frames delivered
+  std::uint64_t dropped = 0;         // frames missing by their stamps (live devices)
+  std::uint64_t read_failures = 0;   // grab/retrieve failures
+  std::uint64_t reconnects = 0;      // successful reopenings after a loss
+  std::uint64_t open_failures = 0;
+  double fps = 0.0;                  // measured, smoothed
+  bool connected = false;
+};
+
+enum class CaptureKind { kDevice, kFile, kSequence };
+// What a device string names: a digit string or /dev/… is a device, a '%' pattern a sequence.
+CaptureKind capture_kind(const std::string& device);
+
+class CameraCapture {
+ public:
+  CameraCapture(CaptureOptions options, Clock& clock);
+  ~CameraCapture();
+  CameraCapture(const CameraCapture&) = delete;
+  CameraCapture& operator=(const CameraCapture&) = delete;
+
+  // The next frame, or false when none came within `timeout` (device missing or reconnecting, or
+  // a file that has ended: see finished()).
+  bool read(CapturedFrame& out, std::chrono::milliseconds timeout);
+  bool finished() const { return finished_; }
+  const CaptureStats& stats() const { return stats_; }
+  CaptureKind kind() const { return kind_; }
+
+ private:
+  bool open();
+
+  CaptureOptions options_;
+  Clock& clock_;
+  CaptureKind kind_;
+  cv::VideoCapture cap_;
+  CaptureStats stats_;
+  bool finished_ = false;
+  bool ever_opened_ = false;
+  Nanos next_open_{0};
+  Nanos last_stamp_{-1};
+  Nanos file_start_{0};
+  double period_ema_s_ = 0.0;
+};
+
+}  // namespace eyecontact::vision

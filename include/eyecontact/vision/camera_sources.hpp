@@ -1,0 +1,54 @@
+#pragma once
+// The thin shells that put a camera in front of the functional cores:
+//  - CameraHeadSource (HDTM): CameraCapture (vision.camera) + HeadTracker → HeadObservations in
+//    the room frame. A HeadSource: the camera-capture thread calls read() in a loop.
+//  - ForeheadFdm (FDM): CameraCapture (vision.fdm.device) + FrontalFaceDetector → FdmObservations.
+//    Its own thread (or the same camera-capture thread, alternating) calls read().
+// Both load their models in the constructor (ModelError with an actionable message) and never
+// throw afterwards; a camera that vanishes is reopened (CameraCapture).
+
+#include <chrono>
+
+#include "eyecontact/core/clock.hpp"
+#include "eyecontact/core/config.hpp"
+#include "eyecontact/vision/camera_capture.hpp"
+#include "eyecontact/vision/frontal_face.hpp"
+#include "eyecontact/vision/head_source.hpp"
+#include "eyecontact/vision/head_tracker.hpp"
+
+namespace eyecontact::vision {
+
+class CameraHeadSource final : public HeadSource {
+ public:
+  CameraHeadSource(const Config& config, Clock& clock);
+  // One frame: waits up to `timeout` for it, tracks the head, fills `out` (visible = false when
+  // no head). False when no frame came.
+  bool read(HeadObservation& out, std::chrono::milliseconds timeout) override;
+  const CaptureStats& capture_stats() const { return capture_.stats(); }
+  bool finished() const { return capture_.finished(); }
+  // The last frame's details (faces, ROI), for logs and debugging.
+  const HeadFrame& last() const { return last_; }
+
+ private:
+  VisionCameraConfig camera_config_;
+  CameraCapture capture_;
+  HeadTracker tracker_;
+  CapturedFrame frame_;
+  HeadFrame last_;
+  std::uint64_t last_reconnects_ = 0;
+};
+
+class ForeheadFdm {
+ public:
+  ForeheadFdm(const Config& config, Clock& clock);
+  bool read(FdmObservation& out, std::chrono::milliseconds timeout);
+  const CaptureStats& capture_stats() const { return capture_.stats(); }
+
+ private:
+  VisionCameraConfig camera_config_;
+  CameraCapture capture_;
+  FrontalFaceDetector detector_;
+  CapturedFrame frame_;
+};
+
+}  // namespace eyecontact::vision

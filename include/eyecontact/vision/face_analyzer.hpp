@@ -1,0 +1,67 @@
+#pragma once
+// One frame in, faces out: detection (BlazeFace or a cascade) → landmarks (dlib 68, or BlazeFace's
+// keypoints on the permissive path) → pose (solvePnP on the generic face) → confidence and the
+// FDM's "frontal" verdict. The functional core of the HDTM and the FDM: no clock, no threads, no
+// state between calls, so a frame always gives the same answer. One analyzer per thread.
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "eyecontact/core/config.hpp"
+#include "eyecontact/vision/face_detector.hpp"
+#include "eyecontact/vision/landmarks.hpp"
+#include "eyecontact/vision/types.hpp"
+
+namespace eyecontact::vision {
+
+struct AnalyzerOptions {
+  FaceDetectorKind detector = FaceDetectorKind::kBlazeFace;
+  LandmarkKind landmarks = LandmarkKind::kDlib68;
+  bool profile_fallback = true;
+  VisionModelsConfig models;
+  float score_threshold = 0.75f;
+  int min_face_px = 40;
+  double wide_yaw_rad = deg_to_rad(45.0);
+  double profile_yaw_rad = deg_to_rad(70.0);   // what a profile-cascade hit reports
+  double frontal_max_yaw_rad = deg_to_rad(15.0);
+  double frontal_max_pitch_rad = deg_to_rad(15.0);
+
+  // The head tracker's options, and the forehead camera's (its own detector and thresholds).
+  static AnalyzerOptions head(const VisionConfig& v);
+  static AnalyzerOptions fdm(const VisionConfig& v);
+};
+
+class FaceAnalyzer {
+ public:
+  explicit FaceAnalyzer(const AnalyzerOptions& options);  // loads the models; throws ModelError
+  ~FaceAnalyzer();
+
+  // Every face in `region` (default: the whole image; BlazeFace then also searches overlapping
+  // tiles when the whole image shows no face), largest first. `image`: 8-bit BGR or gray.
+  std::vector<FaceResult> analyze(const cv::Mat& image, const CameraIntrinsics& k,
+                                  std::optional<cv::Rect> region = std::nullopt);
+  // Profile-cascade hits in `region` (both sides), with a coarse pose. Empty when the fallback
+  // is off.
+  std::vector<FaceResult> find_profiles(const cv::Mat& image, const CameraIntrinsics& k,
+                                        const cv::Rect& region);
+  // The dlib box for a detector box (dlib's predictor was trained on its HOG detector's boxes).
+  cv::Rect2f landmark_box(const FaceBox& face) const;
+  bool is_frontal(const HeadPose& pose) const;
+  const AnalyzerOptions& options() const { return options_; }
+  FaceDetector& detector() { return *detector_; }
+
+ private:
+  FaceResult analyze_face(const cv::Mat& gray, const FaceBox& face, const CameraIntrinsics& k);
+  std::vector<FaceBox> search(const cv::Mat& image);
+
+  AnalyzerOptions options_;
+  std::unique_ptr<FaceDetector> detector_;
+  std::unique_ptr<Dlib68Landmarker> landmarker_;
+  std::unique_ptr<CascadeFaceDetector> profile_;
+  cv::Mat gray_;
+};
+
+}  // namespace eyecontact::vision

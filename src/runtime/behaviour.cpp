@@ -1,0 +1,208 @@
+#include "eyecontact/runtime/behaviour.hpp"
+
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include "eyecontact/core/logging.hpp"
+#include "eyecontact/core/record.hpp"
+#include "eyecontact/output/eye_display.hpp"
+#include "eyecontact/output/speaker.hpp"
+#include "eyecontact/runtime/session.hpp"
+
+namespace eyecontact {
+
+using namespace std::chrono_literals;
+
+namespace {
+// A gaze crossing or a head older than this is not "now".
+constexpr Nanos kFreshGaze = 500ms;
+// Lockstep: how long the loop waits for the synthesis of one utterance.
+constexpr Nanos kLockstepSpeechWait = 5s;
+// The WAV's name in the session folder (records never name machine paths).
+std::string_view file_name(std::string_view path) {
+  const auto slash = path.rfind('/');
+  return slash == std::string_view::npos ? path : path.substr(slash + 1);
+}
+}  // namespace
+
+// Scratch of one utterance result (big fixed buffers; kept off the loop's stack).
+struct UtteranceScratch {
+  output::UtteranceResult result;
+};
+
+FsmParams fsm_params_from(const Config& c) {
+  FsmParams p;
+  p.observe_s = c.session.observe_s;
+  p.response_wait_s = c.behaviour.response_wait_s;
+  p.action_timeout_s = c.behaviour.action_timeout_s;
+  p.ht_speed_rad_s = c.behaviour.ht_speed_rad_s;
+  p.hs_amplitude_rad = c.behaviour.hs_amplitude_rad;
+  p.hs_speed_rad_s = c.behaviour.hs_speed_rad_s;
+  p.away_speed_rad_s = c.behaviour.away_speed_rad_s;
+  p.rest_pan_rad = c.behaviour.rest_pan_rad;
+  p.blink_s = c.output.eyes.blink_duration_s;
+  p.reference_term = c.output.speech.text;
+  p.robot_head = c.frames.robot_head;
+  p.gaze_end_timeout_s = c.behaviour.gaze_end_timeout_s;
+  return p;
+}
+
+SrmParams srm_params_from(const Config& c) {
+  SrmParams p;
+  p.cfov_alpha_max_rad = c.srm.cfov_alpha_max_rad;
+  p.npfov_alpha_max_rad = c.srm.npfov_alpha_max_rad;
+  p.fpfov_alpha_max_rad = c.srm.fpfov_alpha_max_rad;
+  p.beta_max_rad = c.srm.beta_max_rad;
+  p.ofov_theta_min_rad = c.srm.ofov_theta_min_rad;
+  p.debounce_frames = c.srm.debounce_frames;
+  p.robot_head = c.frames.robot_head;
+  p.robot_head_height_m = c.frames.robot_head_height_m;
+  p.head_timeout_s = c.srm.head_timeout_s;
+  p.body_timeout_s = c.srm.body_timeout_s;
+  return p;
+}
+
+MotionPlanParams motion_params_from(const Config& c) {
+  const FsmParams f = fsm_params_from(c);
+  MotionPlanParams p;
+  p.pan_min_rad = f.pan_min_rad;
+  p.pan_max_rad = f.pan_max_rad;
+  p.max_speed_rad_s = f.max_speed_rad_s;
+  p.arrive_tolerance_rad = c.behaviour.arrive_tolerance_rad;
+  return p;
+}
+
+Behaviour::Behaviour(const Config& config, MethodSpec method, Channels& channels,
+                     RecordSink& records, BehaviourPorts ports, Nanos origin)
+    : params_(fsm_params_from(config)),
+      fsm_(params_, std::move(method), records),
+      planner_(motion_params_from(config)),
+      channels_(channels),
+      records_(records),
+      ports_(ports),
+      origin_(origin),
+      scratch_(std::make_unique<UtteranceScratch>()) {}
+
+Behaviour::~Behaviour() = default;
+
+void Behaviour::tick(Nanos now, const WorldSnapshot& world, OperatorOverride op) {
+  poll_speech(now);
+  FsmInput in;
+  in.now = now - origin_;  // the FSM and its records speak session time
+  if (world.situation) in.situation = world.situation->recognised;
+  // The target: the head when it is seen, else the target body (bodies[0]).
+  if (world.head && world.head->visible && now - world.head->stamp < kFreshGaze) {
+    in.target_present = true;
+    in.target_x_m = world.head->x_m;
+    in.target_y_m = world.head->y_m;
+  } else if (world.bodies && world.bodies->count > 0) {
+    in.target_present = true;
+    in.target_x_m = world.bodies->bodies[0].pose.x_m;
+    in.target_y_m = world.bodies->bodies[0].pose.y_m;
+  }
+  in.gaze_crossing = world.gaze && world.gaze->crossing && now - world.gaze->stamp < kFreshGaze;
+  if (world.ptu) in.pan_rad = world.ptu->pan_rad;
+  in.motion_done_seq = planner_.done_seq();
+  in.speech_done_seq = speech_done_seq_;
+  in.op = op;
+  for (const Command& c : fsm_.tick(in)) dispatch(c, now);
+  PtuCommand out;
+  if (planner_.tick(world.ptu ? &*world.ptu : nullptr, out)) {
+    if (channels_.ptu_commands.try_push(out)) {
+      channels_.ptu_bell.ring();
+    } else {
+      ++ptu_dropped_;
+    }
+  }
+  publish_eyes(now, world);
+}
+
+void Behaviour::dispatch(const Command& c, Nanos now) {
+  switch (c.kind) {
+    case Command::Kind::kHeadTurn:
+    case Command::Kind::kHeadShake:
+    case Command::Kind::kAway:
+      planner_.start(c);
+      return;
+    case Command::Kind::kSay:
+      if (ports_.speaker == nullptr) return;  // ends on the action timeout
+      if (!ports_.speaker->say(c.text, c.seq)) {
+        logging::get("speech")->warn("RT #{} not queued (speaker busy)", c.seq);
+        return;
+      }
+      if (ports_.lockstep) {
+        // Wait for the synthesis here: the session clock stands still meanwhile.
+        output::UtteranceResult& r = scratch_->result;
+        bool got = false;
+        for (Nanos waited{0}; !got && waited < kLockstepSpeechWait; waited += 1ms) {
+          got = ports_.speaker->poll(r);
+          if (!got) std::this_thread::sleep_for(1ms);
+        }
+        if (got && r.seq == c.seq) {
+          pending_speech_ = true;
+          pending_speech_seq_ = c.seq;
+          pending_speech_end_ = now + from_seconds(r.duration_s);
+          Record rec(to_seconds(now - origin_), "speech");
+          rec.field("seq", std::uint64_t{r.seq})
+              .field("text", r.text.view())
+              .field("wav", file_name(r.wav_path.view()))
+              .field("duration_s", r.duration_s, 3)
+              .field("played", r.played)
+              .field("ok", r.ok);
+          records_.submit(rec);
+        }
+      }
+      return;
+    case Command::Kind::kBlink:
+      blink_seq_ = c.seq;
+      blink_duration_s_ = c.duration_s;
+      blink_start_ = now;
+      blink_end_ = now + from_seconds(c.duration_s);
+      return;
+  }
+}
+
+void Behaviour::poll_speech(Nanos now) {
+  if (ports_.speaker == nullptr) return;
+  if (ports_.lockstep) {
+    if (pending_speech_ && now >= pending_speech_end_) {
+      speech_done_seq_ = pending_speech_seq_;
+      pending_speech_ = false;
+    }
+    return;
+  }
+  output::UtteranceResult& r = scratch_->result;
+  while (ports_.speaker->poll(r)) {
+    speech_done_seq_ = r.seq;
+    Record rec(to_seconds(now - origin_), "speech");
+    rec.field("seq", std::uint64_t{r.seq})
+        .field("text", r.text.view())
+        .field("wav", file_name(r.wav_path.view()))
+        .field("duration_s", r.duration_s, 3)
+        .field("played", r.played)
+        .field("ok", r.ok);
+    if (!r.ok) rec.field("error", r.error.view());
+    records_.submit(rec);
+  }
+}
+
+void Behaviour::publish_eyes(Nanos now, const WorldSnapshot& world) {
+  if (ports_.eyes == nullptr) return;
+  output::EyeCommand e;
+  // The irises look toward the target: its bearing from the head minus where the head points.
+  if (world.bodies && world.bodies->count > 0) {
+    const Pose2& h = params_.robot_head;
+    const double pan = world.ptu ? world.ptu->pan_rad : 0.0;
+    const double bearing = std::atan2(world.bodies->bodies[0].pose.y_m - h.y_m,
+                                      world.bodies->bodies[0].pose.x_m - h.x_m);
+    e.gaze_pan_rad = angle_diff(bearing, h.yaw_rad + pan);
+  }
+  e.blink = blink_seq_ != 0 && now < blink_end_;
+  e.blink_seq = blink_seq_;
+  e.blink_duration_s = blink_duration_s_;
+  e.stamp = blink_start_;
+  ports_.eyes->command(e);
+}
+
+}  // namespace eyecontact

@@ -1,0 +1,129 @@
+#include "eyecontact/vision/camera_capture.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "eyecontact/core/logging.hpp"
+
+namespace eyecontact::vision {
+
+CaptureKind capture_kind(const std::string& device) {
+  if (!device.empty() && device.find_first_not_of("0123456789") == std::string::npos)
+    return CaptureKind::kDevice;
+  if (device.rfind("/dev/", 0) == 0) return CaptureKind::kDevice;
+  if (device.find('%') != std::string::npos) return CaptureKind::kSequence;
+  return CaptureKind::kFile;
+}
+
+CameraCapture::CameraCapture(CaptureOptions options, Clock& clock)
+    : options_(std::move(options)), clock_(clock), kind_(capture_kind(options_.device)) {}
+
+CameraCapture::~CameraCapture() = default;
+
+bool CameraCapture::open() {
+  const auto log = logging::get("camera");
+  bool ok = false;
+  try {
+    if (kind_ == CaptureKind::kDevice) {
+      const bool index = options_.device.find_first_not_of("0123456789") == std::string::npos;
+      ok = index ? cap_.open(std::stoi(options_.device), cv::CAP_V4L2)
+                 : cap_.open(options_.device, cv::CAP_V4L2);
+      if (ok) {
+        cap_.set(cv::CAP_PROP_FOURCC, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'));
+        cap_.set(cv::CAP_PROP_FRAME_WIDTH, options_.width_px);
+        cap_.set(cv::CAP_PROP_FRAME_HEIGHT, options_.height_px);
+        cap_.set(cv::CAP_PROP_FPS, options_.fps);
+        cap_.set(cv::CAP_PROP_BUFFERSIZE, 1);  // the newest frame, not a queue of old ones
+      }
+    } else {
+      ok = cap_.open(options_.device,
+                     kind_ == CaptureKind::kSequence ? cv::CAP_IMAGES : cv::CAP_ANY);
+    }
+  } catch (const cv::Exception& e) {
+    log->warn("camera {}: {}", options_.device, e.what());
+    ok = false;
+  }
+  if (!ok || !cap_.isOpened()) {
+    ++stats_.open_failures;
+    if (stats_.open_failures == 1 || stats_.open_failures % 60 == 0)
+      log->warn("camera {}: cannot open (attempt {}), retrying every {:.1f} s", options_.device,
+                stats_.open_failures, options_.reconnect_interval_s);
+    return false;
+  }
+  if (ever_opened_) {
+    ++stats_.reconnects;
+    log->info("camera {}: reconnected", options_.device);
+  } else {
+    log->info("camera {}: open, {}x{} at {:.1f} fps", options_.device,
+              static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_WIDTH)),
+              static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_HEIGHT)), cap_.get(cv::CAP_PROP_FPS));
+  }
+  ever_opened_ = true;
+  stats_.connected = true;
+  file_start_ = clock_.now();
+  return true;
+}
+
+bool CameraCapture::read(CapturedFrame& out, std::chrono::milliseconds timeout) {
+  const Nanos deadline = clock_.now() + timeout;
+  if (finished_) {
+    clock_.sleep_until(deadline);
+    return false;
+  }
+  if (!stats_.connected) {
+    if (clock_.now() < next_open_) {
+      clock_.sleep_until(std::min(deadline, next_open_));
+      return false;
+    }
+    if (!open()) {
+      next_open_ = clock_.now() + from_seconds(options_.reconnect_interval_s);
+      clock_.sleep_until(std::min(deadline, next_open_));
+      return false;
+    }
+  }
+  if (kind_ != CaptureKind::kDevice) {
+    // Pace playback: frame n is due at start + n / fps.
+    const Nanos due = file_start_ + from_seconds(static_cast<double>(stats_.frames) / options_.fps);
+    if (due > deadline) {
+      clock_.sleep_until(deadline);
+      return false;
+    }
+    clock_.sleep_until(due);
+  }
+  bool ok = false;
+  try {
+    ok = cap_.grab();
+    out.stamp = clock_.now();
+    if (ok) ok = cap_.retrieve(out.image) && !out.image.empty();
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok) {
+    if (kind_ != CaptureKind::kDevice) {
+      finished_ = true;  // end of the file or sequence
+      logging::get("camera")->info("camera {}: end after {} frames", options_.device,
+                                   stats_.frames);
+      return false;
+    }
+    ++stats_.read_failures;
+    stats_.connected = false;
+    cap_.release();
+    logging::get("camera")->warn("camera {}: no frame; reconnecting", options_.device);
+    next_open_ = clock_.now() + from_seconds(options_.reconnect_interval_s);
+    return false;
+  }
+  if (last_stamp_.count() >= 0) {
+    const double dt = to_seconds(out.stamp - last_stamp_);
+    if (kind_ == CaptureKind::kDevice && dt > 1.5 / options_.fps)
+      stats_.dropped += static_cast<std::uint64_t>(std::max(0.0, std::round(dt * options_.fps) - 1.0));
+    if (dt > 0.0) {
+      period_ema_s_ = period_ema_s_ > 0.0 ? period_ema_s_ + 0.1 * (dt - period_ema_s_) : dt;
+      stats_.fps = 1.0 / period_ema_s_;
+    }
+  }
+  last_stamp_ = out.stamp;
+  out.seq = stats_.frames++;
+  return true;
+}
+
+}  // namespace eyecontact::vision

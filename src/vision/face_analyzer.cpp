@@ -1,0 +1,218 @@
+#include "eyecontact/vision/face_analyzer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "eyecontact/vision/head_pose.hpp"
+
+namespace eyecontact::vision {
+
+AnalyzerOptions AnalyzerOptions::head(const VisionConfig& v) {
+  AnalyzerOptions o;
+  o.detector = v.detector;
+  o.landmarks = v.landmarks;
+  o.profile_fallback = v.profile_fallback;
+  o.models = v.models;
+  o.score_threshold = static_cast<float>(v.score_threshold);
+  o.min_face_px = v.min_face_px;
+  o.wide_yaw_rad = v.wide_yaw_rad;
+  o.frontal_max_yaw_rad = v.fdm.max_yaw_rad;
+  o.frontal_max_pitch_rad = v.fdm.max_pitch_rad;
+  return o;
+}
+
+AnalyzerOptions AnalyzerOptions::fdm(const VisionConfig& v) {
+  AnalyzerOptions o = head(v);
+  o.detector = v.fdm.detector;
+  o.profile_fallback = false;  // a profile never looks at the robot
+  return o;
+}
+
+namespace {
+
+// dlib's 68-point model was trained on boxes of dlib's HOG detector; other detectors' boxes are
+// mapped onto that convention by a scale about the centre and a shift in box units, fitted on
+// the packaged portraits (README "Vision"): {scale, dx, dy}.
+struct BoxMap {
+  float scale, dx, dy;
+};
+constexpr BoxMap kBlazeToDlib{0.97f, 0.0f, -0.02f};
+constexpr BoxMap kHaarToDlib{0.89f, 0.0f, 0.08f};
+constexpr BoxMap kLbpToDlib{1.32f, 0.0f, 0.01f};
+
+// The face's counter-clockwise tilt in the image, from the eye keypoints (0 without them).
+double image_roll(const FaceBox& f) {
+  if (!f.has_keypoints) return 0.0;
+  const cv::Point2f v = f.keypoints[static_cast<std::size_t>(BlazeKeypoint::kLeftEye)] -
+                        f.keypoints[static_cast<std::size_t>(BlazeKeypoint::kRightEye)];
+  return std::atan2(-v.y, v.x);
+}
+
+cv::Rect2f map_box(const cv::Rect2f& b, BoxMap m) {
+  const float side = m.scale * 0.5f * (b.width + b.height);
+  const float cx = b.x + 0.5f * b.width + m.dx * b.width;
+  const float cy = b.y + 0.5f * b.height + m.dy * b.height;
+  return {cx - 0.5f * side, cy - 0.5f * side, side, side};
+}
+
+// How much a PnP fit can be trusted from its reprojection error, relative to the face size.
+double fit_quality(double reprojection_px, double face_px) {
+  const double r = reprojection_px / std::max(1.0, 0.05 * face_px);
+  return 1.0 / (1.0 + r * r);
+}
+
+void largest_first(std::vector<FaceResult>& faces) {
+  std::stable_sort(faces.begin(), faces.end(), [](const FaceResult& a, const FaceResult& b) {
+    return a.detection.box.area() > b.detection.box.area();
+  });
+}
+
+}  // namespace
+
+FaceAnalyzer::FaceAnalyzer(const AnalyzerOptions& options) : options_(options) {
+  switch (options.detector) {
+    case FaceDetectorKind::kBlazeFace: {
+      BlazeFaceOptions b;
+      b.model_path = options.models.blazeface;
+      b.score_threshold = options.score_threshold;
+      b.min_face_px = static_cast<float>(options.min_face_px) * 0.5f;
+      detector_ = std::make_unique<BlazeFaceDetector>(b);
+      break;
+    }
+    case FaceDetectorKind::kHaar:
+    case FaceDetectorKind::kLbp: {
+      CascadeOptions c;
+      const bool haar = options.detector == FaceDetectorKind::kHaar;
+      c.model_path = haar ? options.models.haar : options.models.lbp;
+      c.name = haar ? "haar" : "lbp";
+      c.min_face_px = options.min_face_px;
+      detector_ = std::make_unique<CascadeFaceDetector>(c);
+      break;
+    }
+  }
+  if (options.landmarks == LandmarkKind::kDlib68)
+    landmarker_ = std::make_unique<Dlib68Landmarker>(options.models.dlib68);
+  if (options.profile_fallback) {
+    CascadeOptions c;
+    c.model_path = options.models.profile;
+    c.name = "profile";
+    c.min_face_px = options.min_face_px;
+    c.min_neighbors = 4;
+    profile_ = std::make_unique<CascadeFaceDetector>(c);
+  }
+}
+
+FaceAnalyzer::~FaceAnalyzer() = default;
+
+cv::Rect2f FaceAnalyzer::landmark_box(const FaceBox& face) const {
+  if (face.has_keypoints) return map_box(face.box, kBlazeToDlib);
+  return map_box(face.box, options_.detector == FaceDetectorKind::kLbp ? kLbpToDlib : kHaarToDlib);
+}
+
+bool FaceAnalyzer::is_frontal(const HeadPose& pose) const {
+  // Any pose counts (the keypoint-only path is coarse); a profile's ±70° never passes.
+  return pose.quality != PoseQuality::kNone &&
+         std::abs(pose.sight_yaw_rad) <= options_.frontal_max_yaw_rad &&
+         std::abs(pose.sight_pitch_rad) <= options_.frontal_max_pitch_rad;
+}
+
+FaceResult FaceAnalyzer::analyze_face(const cv::Mat& gray, const FaceBox& face,
+                                      const CameraIntrinsics& k) {
+  FaceResult r;
+  r.detection = face;
+  const double face_px = 0.5 * (face.box.width + face.box.height);
+  if (landmarker_) {
+    r.landmarks = landmarker_->fit(gray, landmark_box(face), image_roll(face));
+    r.has_landmarks = true;
+    r.pose = solve_pose_68(r.landmarks, k);
+  }
+  double q = r.pose.quality == PoseQuality::kFine ? fit_quality(r.pose.reprojection_px, face_px)
+                                                  : 0.0;
+  // A bad 68-point fit (occlusion, wide yaw, a poor box) or no landmarker: fall back to the
+  // detector's keypoints, a coarse pose.
+  if (q < 0.2 && face.has_keypoints) {
+    HeadPose coarse = solve_pose_keypoints(face.keypoints, k);
+    if (coarse.quality != PoseQuality::kNone) {
+      r.pose = coarse;
+      q = 0.4;
+    }
+  }
+  if (r.pose.quality == PoseQuality::kFine && std::abs(r.pose.yaw_rad) > options_.wide_yaw_rad) {
+    r.pose.quality = PoseQuality::kCoarse;  // the 68-point fit degrades beyond ~45° (VISION §5)
+    q *= 0.5;
+  }
+  if (r.pose.quality == PoseQuality::kNone) q = 0.0;
+  r.confidence = std::clamp(static_cast<double>(face.score) * (r.pose.quality == PoseQuality::kNone
+                                                                   ? 0.5
+                                                                   : q),
+                            0.0, 1.0);
+  // Without a pose (a cascade and no landmarker) the FDM trusts the frontal cascade alone, as the
+  // paper did.
+  r.frontal = r.pose.quality == PoseQuality::kNone ? !face.has_keypoints && !face.profile
+                                                   : is_frontal(r.pose);
+  return r;
+}
+
+std::vector<FaceBox> FaceAnalyzer::search(const cv::Mat& image) {
+  const cv::Rect whole(0, 0, image.cols, image.rows);
+  std::vector<FaceBox> boxes = detector_->detect(image, whole);
+  if (!boxes.empty() || !detector_->wants_tiles()) return boxes;
+  // Small faces vanish in a 128×128 letterbox of the whole frame: overlapping square tiles of
+  // 60% of the short side (3×2 on 640×480), at least a quarter overlap.
+  const int side = std::max(64, static_cast<int>(0.6 * std::min(image.cols, image.rows)));
+  const auto starts = [side](int extent) {
+    std::vector<int> s;
+    if (extent <= side) return std::vector<int>{0};
+    const int n = static_cast<int>(std::ceil(static_cast<double>(extent - side) / (0.75 * side))) + 1;
+    for (int i = 0; i < n; ++i) s.push_back((extent - side) * i / (n - 1));
+    return s;
+  };
+  for (int y : starts(image.rows))
+    for (int x : starts(image.cols))
+      for (const FaceBox& f : detector_->detect(image, cv::Rect(x, y, side, side) & whole)) {
+        bool dup = false;
+        for (FaceBox& g : boxes)
+          if (iou(f.box, g.box) > 0.3f) {
+            dup = true;
+            if (f.score > g.score) g = f;
+          }
+        if (!dup) boxes.push_back(f);
+      }
+  return boxes;
+}
+
+std::vector<FaceResult> FaceAnalyzer::analyze(const cv::Mat& image, const CameraIntrinsics& k,
+                                              std::optional<cv::Rect> region) {
+  if (image.empty()) return {};
+  if (image.channels() == 1) {
+    gray_ = image;
+  } else {
+    cv::cvtColor(image, gray_, cv::COLOR_BGR2GRAY);
+  }
+  const std::vector<FaceBox> boxes = region ? detector_->detect(image, *region) : search(image);
+  std::vector<FaceResult> faces;
+  faces.reserve(boxes.size());
+  for (const FaceBox& b : boxes) faces.push_back(analyze_face(gray_, b, k));
+  largest_first(faces);
+  return faces;
+}
+
+std::vector<FaceResult> FaceAnalyzer::find_profiles(const cv::Mat& image,
+                                                    const CameraIntrinsics& k,
+                                                    const cv::Rect& region) {
+  if (!profile_ || image.empty()) return {};
+  std::vector<FaceResult> faces;
+  for (const FaceBox& b : profile_->detect_both_sides(image, region)) {
+    FaceResult r;
+    r.detection = b;
+    r.pose = profile_pose(b, k, options_.profile_yaw_rad);
+    r.confidence = 0.25;  // a yaw bin, not a measurement
+    faces.push_back(r);
+  }
+  largest_first(faces);
+  return faces;
+}
+
+}  // namespace eyecontact::vision

@@ -1,0 +1,81 @@
+// The head tracker's full per-frame cost (detection, landmarks, PnP, filter) on a 640×480 frame
+// with one face (grace_hopper.jpg from python-matplotlib-data, scaled to a 110-px face, about a
+// person at 1 m with a 60° lens), on one core (cv::setNumThreads(1)). Run from the source tree
+// (the BlazeFace model path is relative): build/.../bench_vision
+//   Tracking   — the steady state: BlazeFace on a region around the last face
+//   Searching  — the first frame / after a loss: the whole frame
+//   SearchingEmpty — no face anywhere: whole frame plus the 6 tiles, then the profile cascade is
+//                    not run (nothing was tracked)
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "eyecontact/vision/head_tracker.hpp"
+#include "eyecontact/vision/landmarks.hpp"
+
+namespace {
+
+using namespace eyecontact;
+using namespace eyecontact::vision;
+
+cv::Mat camera_frame() {
+  cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(60, 60, 60));
+  const cv::Mat p = cv::imread("/usr/share/matplotlib/mpl-data/sample_data/grace_hopper.jpg");
+  if (p.empty()) return frame;
+  cv::Mat small;
+  cv::resize(p, small, cv::Size(288, 338), 0, 0, cv::INTER_AREA);
+  small.copyTo(frame(cv::Rect(200, 80, 288, 338)));
+  return frame;
+}
+
+HeadTracker& tracker() {
+  static HeadTracker t([] {
+    cv::setNumThreads(1);
+    return HeadTrackerOptions{};
+  }());
+  return t;
+}
+
+const CameraIntrinsics kK = CameraIntrinsics::from_hfov(640, 480, deg_to_rad(60.0));
+
+void BM_HeadTracking(benchmark::State& state) {
+  const cv::Mat frame = camera_frame();
+  HeadTracker& t = tracker();
+  t.reset();
+  std::int64_t ns = 0;
+  t.update(frame, Nanos{ns}, kK);
+  for (auto _ : state) {
+    HeadFrame f = t.update(frame, Nanos{ns += 33'333'333}, kK);
+    benchmark::DoNotOptimize(f);
+  }
+  if (!t.tracking()) state.SkipWithError("no face tracked");
+}
+BENCHMARK(BM_HeadTracking)->Unit(benchmark::kMillisecond);
+
+void BM_HeadSearching(benchmark::State& state) {
+  const cv::Mat frame = camera_frame();
+  HeadTracker& t = tracker();
+  std::int64_t ns = 0;
+  for (auto _ : state) {
+    t.reset();
+    HeadFrame f = t.update(frame, Nanos{ns += 33'333'333}, kK);
+    benchmark::DoNotOptimize(f);
+  }
+}
+BENCHMARK(BM_HeadSearching)->Unit(benchmark::kMillisecond);
+
+void BM_HeadSearchingEmpty(benchmark::State& state) {
+  const cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(60, 60, 60));
+  HeadTracker& t = tracker();
+  std::int64_t ns = 0;
+  for (auto _ : state) {
+    t.reset();
+    HeadFrame f = t.update(frame, Nanos{ns += 33'333'333}, kK);
+    benchmark::DoNotOptimize(f);
+  }
+}
+BENCHMARK(BM_HeadSearchingEmpty)->Unit(benchmark::kMillisecond);
+
+}  // namespace
