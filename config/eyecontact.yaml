@@ -42,9 +42,9 @@ frames:                   # device poses in the room frame: x forward from the l
                           # yaw counter-clockwise from x (SPEC "Geometry")
   laser:     {x_m: 0.0, y_m: 0.0, yaw_deg: 0}        # URG-04LX scan centre
   laser_height_m: 1.2                                # scan plane at shoulder height
-  camera:    {x_m: 1.5, y_m: 0.0, yaw_deg: 180}      # person-facing camera
+  camera:    {x_m: 0.1, y_m: 0.0, yaw_deg: 0}        # person-facing camera, on the laser's tripod
   camera_height_m: 1.2
-  robot_head: {x_m: 1.5, y_m: 1.0, yaw_deg: 180}     # pan axis of the moving head; yaw = pan 0
+  robot_head: {x_m: 0.79, y_m: 1.13, yaw_deg: 180}   # pan axis of the moving head; yaw = pan 0
   robot_head_height_m: 1.2
   forehead_camera: {x_m: 0.0, y_m: 0.0, yaw_deg: 0}  # relative to the head's pan frame
 

@@ -116,6 +116,15 @@ void Behaviour::tick(Nanos now, const WorldSnapshot& world, OperatorOverride op)
     }
   }
   publish_eyes(now, world);
+  // What the robot is doing, for the people around it (the simulator's participant).
+  RobotActivity a;
+  a.stamp = now;
+  a.acting[0] = planner_.active() && motion_kind_ == Command::Kind::kHeadTurn;
+  a.acting[1] = planner_.active() && motion_kind_ == Command::Kind::kHeadShake;
+  a.acting[2] = speaking_seq_ != 0 && speech_done_seq_ < speaking_seq_;
+  a.acting[3] = blink_seq_ != 0 && now < blink_end_;
+  a.pan_rad = world.ptu ? world.ptu->pan_rad : 0.0;
+  channels_.robot.publish(a);
 }
 
 void Behaviour::dispatch(const Command& c, Nanos now) {
@@ -124,8 +133,10 @@ void Behaviour::dispatch(const Command& c, Nanos now) {
     case Command::Kind::kHeadShake:
     case Command::Kind::kAway:
       planner_.start(c);
+      motion_kind_ = c.kind;
       return;
     case Command::Kind::kSay:
+      speaking_seq_ = c.seq;
       if (ports_.speaker == nullptr) return;  // ends on the action timeout
       if (!ports_.speaker->say(c.text, c.seq)) {
         logging::get("speech")->warn("RT #{} not queued (speaker busy)", c.seq);

@@ -23,6 +23,7 @@
 #include "eyecontact/runtime/pipeline.hpp"
 #include "eyecontact/runtime/realtime.hpp"
 #include "eyecontact/runtime/session.hpp"
+#include "eyecontact/runtime/sim_world.hpp"
 #include "eyecontact/runtime/signals.hpp"
 #include "eyecontact/runtime/systemd_notify.hpp"
 #include "eyecontact/runtime/tick_loop.hpp"
@@ -85,6 +86,9 @@ void add_duration_stats(Record& r, const char* key, const DurationStats& d) {
 }  // namespace
 
 int run_daemon(const DaemonOptions& o) {
+  // Signals first: a SIGTERM during start-up ends the session cleanly (the loop checks the flag
+  // before its first tick), it never kills the process half-way through writing its folder.
+  install_stop_signals();
   // 1. Configuration: refuse to start on any error.
   std::string source;
   Config cfg;
@@ -208,9 +212,7 @@ int run_daemon(const DaemonOptions& o) {
     records->submit(r);
   }
 
-  // 5. Threads. Devices and trackers plug in here as later modules land; until then each
-  //    thread runs and idles on empty input.
-  install_stop_signals();
+  // 5. Threads.
   // Devices run on the steady clock: serial lines and emulators live in real time. The fast
   // lockstep simulation has no devices yet (the virtual participant and in-process device models
   // come with the simulation issue): its loop ticks over empty inputs.
@@ -266,6 +268,9 @@ int run_daemon(const DaemonOptions& o) {
   }
   Pipeline pipeline(cfg.queues, components, session_clock, records.get(), origin,
                     from_seconds(1.0 / cfg.loop.rate_hz));
+  if (devices && devices->sim_world())
+    devices->sim_world()->attach(pipeline.channels().robot, pipeline.channels().gaze,
+                                 records.get(), origin);
   if (!fast) pipeline.start_threads();
   log->info("session {} ({}, {}{}), folder {}", session_id, to_string(info.condition),
             o.sim ? "simulation" : "robot", fast ? ", fast lockstep" : "", folder.string());
@@ -348,6 +353,31 @@ int run_daemon(const DaemonOptions& o) {
       session_id, to_seconds(end - origin), reason, ls.ticks, ls.overruns, ls.period.mean_ms(),
       ls.period.stddev_ms(), ls.period.max_ms(), rs.written, rs.lost(),
       (folder / "events.jsonl").string());
+  {
+    // The episode in one line, for whoever watches the terminal (the record has it all).
+    const EcContext::Episode& ep = behaviour.fsm().episode();
+    std::string actions;
+    for (std::size_t i = 0; i < ep.action_count; ++i)
+      actions += (i ? "→" : "") + std::string(to_string(ep.actions[i]));
+    if (!ep.started) {
+      std::cout << "episode: none (" << (session.t(end) < cfg.session.observe_s
+                                             ? "the session ended while observing"
+                                             : "no situation with a ladder was recognised")
+                << ")\n";
+    } else {
+      std::cout << fmt::format("episode: {} in {}, {} → {}", to_string(info.condition),
+                               to_string(ep.situation), actions.empty() ? "-" : actions,
+                               ep.outcome == Outcome::kNone ? "unfinished"
+                                                            : to_string(ep.outcome));
+      if (ep.responded) {
+        std::cout << fmt::format(", answered {} after {:.2f} s", to_string(ep.response_action),
+                                 to_seconds(ep.response_latency));
+        if (ep.gaze_ended)
+          std::cout << fmt::format(", gazed {:.2f} s", to_seconds(ep.gaze_end - ep.gaze_start));
+      }
+      std::cout << "\n";
+    }
+  }
   if (rs.lost() > 0) {
     log->error("{} records could not be written to {}", rs.lost(), records->path());
     if (exit_code == kExitOk) exit_code = kExitIoError;

@@ -7,6 +7,7 @@
 #include "eyecontact/devices/scip/urg_driver.hpp"
 #include "eyecontact/devices/scip/urg_emulator.hpp"
 #include "eyecontact/devices/serial/link.hpp"
+#include "eyecontact/runtime/sim_world.hpp"
 #include "eyecontact/tracking/ellipse_body_tracker.hpp"
 
 namespace eyecontact {
@@ -65,7 +66,9 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
     room.ellipses.push_back(person_in_laser_frame(c));
     room.range_noise_scale = 0.5;  // the datasheet's accuracy as a 2σ bound
     room.noise_seed = c.sim.seed;
-    scene_ = std::make_unique<scip::RoomScene>(room);
+    scene_ = std::make_unique<SharedScene>(room);
+    // The virtual participant moves the person in this scene from the camera-capture thread.
+    sim_world_ = std::make_unique<SimWorld>(c, *scene_, clock);
     scip::UrgEmulatorConfig ue;
     ue.link_path = laser_port_;
     ue.model.seed = c.sim.seed;
@@ -103,13 +106,15 @@ Components Devices::components() const {
   k.laser = laser_.get();
   k.body_tracker = tracker_.get();
   k.ptu = ptu_.get();
+  k.head = sim_world_.get();
   return k;
 }
 
 std::string Devices::describe() const {
-  return fmt::format("laser {}{}, PTU {}{}, body tracker on", laser_ ? laser_port_ : "none",
+  return fmt::format("laser {}{}, PTU {}{}, body tracker on{}", laser_ ? laser_port_ : "none",
                      laser_emulator_ ? " (emulated URG-04LX)" : "", ptu_ ? ptu_port_ : "none",
-                     ptu_emulator_ ? " (emulated PTU-D46)" : "");
+                     ptu_emulator_ ? " (emulated PTU-D46)" : "",
+                     sim_world_ ? ", virtual participant (head tracker, FDM) on" : "");
 }
 
 }  // namespace eyecontact

@@ -1,7 +1,8 @@
 # Integration tests run the real executables (and, for devices, real pseudo-terminals).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
 eyecontact_test(test_daemon
   SOURCES test_daemon.cpp
-  DEPENDS nlohmann_json::nlohmann_json
+  DEPENDS nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   LABELS threaded integration
   TIMEOUT 300)
 target_compile_definitions(test_daemon PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")

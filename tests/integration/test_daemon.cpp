@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +13,9 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "test_support/notify_socket.hpp"
 #include "test_support/process.hpp"
@@ -239,12 +243,19 @@ TEST(Daemon, SimulationTalksToEmulatedDevicesOverPtysAndTracksThePerson) {
   ASSERT_EQ(p.wait_exit(30s), 0) << p.err();
   const fs::path folder = fs::path(dir.path()) / "dev";
   const auto events = read_events(folder / "events.jsonl");
+  // The virtual participant sits on that seat and turns toward paintings: the track follows
+  // their body as the `truth` records have it.
   int bodies = 0, near = 0, ptu = 0;
+  const nlohmann::json* truth = nullptr;
   for (const auto& e : events) {
-    if (e["type"] == "body") {
+    if (e["type"] == "truth") truth = &e;
+    if (e["type"] == "body" && truth != nullptr) {
       ++bodies;
-      const double dx = e["x"].get<double>() - 1.6, dy = e["y"].get<double>() - 0.4;
-      double dth = std::fmod(e["theta_deg"].get<double>() - 150.0 + 540.0, 360.0) - 180.0;
+      const auto& tb = (*truth)["body"];
+      const double dx = e["x"].get<double>() - tb["x"].get<double>();
+      const double dy = e["y"].get<double>() - tb["y"].get<double>();
+      double dth = std::fmod(e["theta_deg"].get<double>() - tb["theta_deg"].get<double>() + 540.0,
+                             360.0) - 180.0;
       if (std::hypot(dx, dy) < 0.05 && std::abs(dth) < 15.0) ++near;
       EXPECT_NEAR(e["distance"].get<double>(), std::hypot(1.6, 0.4), 0.1);
     }
@@ -288,6 +299,128 @@ TEST(Daemon, FastSimulationIsDeterministicForASeed) {
   };
   test_support::TempDir a, b;
   EXPECT_EQ(run(a.path()), run(b.path()));
+}
+
+}  // namespace
+}  // namespace eyecontact
+
+namespace eyecontact {
+namespace {
+
+// Issue 6 end to end: the threaded daemon on the emulated devices runs a ladder with every
+// action. The virtual participant is told never to answer, so each rung runs to its wait.
+TEST(DaemonBehaviour, LadderDrivesThePtuEmulatorSpeaksAndBlinks) {
+  test_support::TempDir dir;
+  const std::string methods = dir.path() + "/methods.yaml";
+  std::ofstream(methods) << "methods:\n  M4:\n    ladder: [HT, HS, RT, BLINK]\n";
+  const std::string cfg = dir.path() + "/sim.yaml";
+  std::ofstream(cfg) << "session: {log_dir: " << dir.path() << ", observe_s: 2}\n"
+                     << "behaviour: {response_wait_s: 1.0, methods_file: " << methods << "}\n"
+                     << "output:\n  eyes: {display: none, record_video: true}\n"
+                     << "  speech: {playback: false}\n"
+                     << "sim:\n  homing_s: 0.2\n  situation: NPFOV\n  response:\n";
+  // A participant who never answers, so that every rung runs.
+  for (const char* a : {"ht", "hs", "rt", "blink"})
+    for (const char* f : {"cfov", "npfov", "fpfov", "ofov"})
+      std::ofstream(cfg, std::ios::app) << "    " << a << "_" << f << ": 0\n";
+  Process p(kDaemon, {"--sim", "--config", cfg, "--duration", "22", "--session", "b"});
+  ASSERT_EQ(p.wait_exit(60s), 0) << p.err();
+  const fs::path folder = fs::path(dir.path()) / "b";
+  const auto events = read_events(folder / "events.jsonl");
+
+  // The ladder in order, with the paper's speeds and amplitude, then AWAY and a failure episode.
+  std::vector<std::string> started;
+  double hs_start_t = -1.0, hs_centre_deg = 0.0;
+  const nlohmann::json* episode = nullptr;
+  const nlohmann::json* speech = nullptr;
+  for (const auto& e : events) {
+    if (e["type"] == "action" && e["phase"] == "start") {
+      started.push_back(e["action"].get<std::string>());
+      if (e["action"] == "HT") {
+        EXPECT_EQ(e["speed_deg_s"], 120);
+      }
+      if (e["action"] == "HS") {
+        EXPECT_EQ(e["amplitude_deg"], 30);
+        EXPECT_EQ(e["speed_deg_s"], 240);
+        hs_start_t = e["t"].get<double>();
+        hs_centre_deg = e["pan_deg"].get<double>();
+      }
+      if (e["action"] == "RT") {
+        EXPECT_EQ(e["text"], "excuse me");
+      }
+    }
+    if (e["type"] == "episode") episode = &e;
+    if (e["type"] == "speech") speech = &e;
+  }
+  EXPECT_EQ(started, (std::vector<std::string>{"HT", "HS", "RT", "BLINK", "AWAY"}));
+  ASSERT_NE(episode, nullptr);
+  EXPECT_EQ((*episode)["outcome"], "failure");
+  EXPECT_EQ((*episode)["situation"], "NPFOV");  // the scripted painting group
+
+  // The head really went there: measured PTU positions during the shake reach centre ± 30°.
+  double lo = 1e9, hi = -1e9;
+  for (const auto& e : events) {
+    if (e["type"] != "ptu") continue;
+    const double t = e["t"].get<double>();
+    if (t < hs_start_t || t > hs_start_t + 2.5) continue;
+    lo = std::min(lo, e["pan_deg"].get<double>());
+    hi = std::max(hi, e["pan_deg"].get<double>());
+  }
+  EXPECT_NEAR(hi, hs_centre_deg + 30.0, 1.0);
+  EXPECT_NEAR(lo, hs_centre_deg - 30.0, 1.0);
+  // ... and the PTU-D46 bytes: HT at 120°/s (2333 positions/s at 185.1428″), the shake's three
+  // waypoints in order (±583 positions around the centre), home at the end.
+  std::ifstream ptu_log(folder / "ptu.log");
+  const std::string dialogue((std::istreambuf_iterator<char>(ptu_log)),
+                             std::istreambuf_iterator<char>());
+  EXPECT_NE(dialogue.find("> ps2333 ts2333 pp"), std::string::npos);
+  const long centre = std::lround(hs_centre_deg * 3600.0 / 185.1428);
+  const auto a = dialogue.find("pp" + std::to_string(centre + 583));
+  const auto b = dialogue.find("pp" + std::to_string(centre - 583), a);
+  const auto c = dialogue.find("pp" + std::to_string(centre) + " ", b);
+  EXPECT_NE(a, std::string::npos) << dialogue.substr(0, 2000);
+  EXPECT_NE(b, std::string::npos);
+  EXPECT_NE(c, std::string::npos);
+
+  // The reference term as real espeak-ng audio: a RIFF/WAVE of plausible length, not silent.
+  ASSERT_NE(speech, nullptr);
+  EXPECT_EQ((*speech)["wav"], "speech-001.wav");
+  EXPECT_GT((*speech)["duration_s"].get<double>(), 0.4);
+  EXPECT_LT((*speech)["duration_s"].get<double>(), 2.0);
+  std::ifstream wav(folder / "speech-001.wav", std::ios::binary);
+  const std::string audio((std::istreambuf_iterator<char>(wav)), std::istreambuf_iterator<char>());
+  ASSERT_GT(audio.size(), 44u + 8000u);
+  EXPECT_EQ(audio.substr(0, 4), "RIFF");
+  EXPECT_EQ(audio.substr(8, 4), "WAVE");
+  double sum2 = 0.0;
+  const std::size_t samples = (audio.size() - 44) / 2;
+  for (std::size_t i = 0; i < samples; ++i) {
+    const auto lo8 = static_cast<unsigned char>(audio[44 + 2 * i]);
+    const auto hi8 = static_cast<signed char>(audio[45 + 2 * i]);
+    const double v = static_cast<double>(hi8 * 256 + lo8);
+    sum2 += v * v;
+  }
+  EXPECT_GT(std::sqrt(sum2 / static_cast<double>(samples)), 300.0);  // not silence
+
+  // The BLINK in the recorded eyes: frames whose eyelids are partly or fully closed differ from
+  // the open eyes; about 3 blinks × 3 frames of the paper's partial/closed/partial sequence.
+  cv::VideoCapture video((folder / "eyes.avi").string());
+  ASSERT_TRUE(video.isOpened());
+  // The visible sclera (near-white) shrinks as the lids come down; the irises moving with the
+  // gaze change it only a little.
+  cv::Mat frame, gray;
+  std::vector<int> sclera;
+  while (video.read(frame)) {
+    cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+    sclera.push_back(cv::countNonZero(gray > 225));
+  }
+  const int frames = static_cast<int>(sclera.size());
+  const int open_px = sclera.empty() ? 0 : *std::max_element(sclera.begin(), sclera.end());
+  int lidded = 0;
+  for (const int px : sclera) lidded += px < open_px * 7 / 10 ? 1 : 0;
+  EXPECT_GT(frames, 20 * 25);  // ~30 fps over the session
+  EXPECT_GE(lidded, 6) << frames << " frames";
+  EXPECT_LE(lidded, 40);
 }
 
 }  // namespace

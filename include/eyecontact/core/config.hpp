@@ -62,9 +62,9 @@ struct LoggingConfig {
 struct FramesConfig {
   Pose2 laser{0.0, 0.0, 0.0};
   double laser_height_m = 1.2;              // shoulder height of a seated adult
-  Pose2 camera{1.5, 0.0, kPi};              // person-facing camera, looking back at the person
+  Pose2 camera{0.1, 0.0, 0.0};              // person-facing camera on the laser's tripod
   double camera_height_m = 1.2;
-  Pose2 robot_head{1.5, 1.0, kPi};          // pan axis of the moving robot head, rest heading
+  Pose2 robot_head{0.79, 1.13, kPi};        // pan axis of the moving robot head, rest heading
   double robot_head_height_m = 1.2;
   Pose2 forehead_camera{0.0, 0.0, 0.0};     // relative to the robot head's pan frame
 };

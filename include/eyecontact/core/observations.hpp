@@ -65,6 +65,14 @@ struct GazeObservation {
   double confidence = 0.0;
 };
 
+// What the robot is doing, as the people around it could notice (the simulator's participant
+// reacts to it): which attention actions run (indexed HT, HS, RT, BLINK) and where the head is.
+struct RobotActivity {
+  Nanos stamp{0};
+  bool acting[4] = {false, false, false, false};
+  double pan_rad = 0.0;  // measured
+};
+
 // What the loop asks of the pan-tilt unit.
 struct PtuCommand {
   enum class Kind : std::uint8_t { kMoveTo, kHalt, kHome };

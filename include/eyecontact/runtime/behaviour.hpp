@@ -76,6 +76,8 @@ class Behaviour {
   Nanos blink_end_{0};
   Nanos blink_start_{0};
   std::uint64_t ptu_dropped_ = 0;
+  Command::Kind motion_kind_ = Command::Kind::kAway;
+  std::uint32_t speaking_seq_ = 0;
   std::unique_ptr<struct UtteranceScratch> scratch_;
 };
 

@@ -24,6 +24,8 @@ class PtuEmulator;
 class PtuDriver;
 }  // namespace ptu
 class EllipseBodyTracker;
+class SharedScene;
+class SimWorld;
 
 class Devices {
  public:
@@ -35,11 +37,14 @@ class Devices {
   Devices& operator=(const Devices&) = delete;
 
   Components components() const;
+  // The simulated world (with --sim), for attaching its channels; null on the robot.
+  SimWorld* sim_world() const { return sim_world_.get(); }
   // One line for the operator log: what is wired to what.
   std::string describe() const;
 
  private:
-  std::unique_ptr<scip::RoomScene> scene_;
+  std::unique_ptr<SharedScene> scene_;
+  std::unique_ptr<SimWorld> sim_world_;
   std::unique_ptr<scip::UrgEmulator> laser_emulator_;
   std::unique_ptr<ptu::PtuEmulator> ptu_emulator_;
   std::unique_ptr<scip::UrgDriver> laser_;

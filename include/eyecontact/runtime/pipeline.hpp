@@ -48,6 +48,7 @@ struct Channels {
   SpscQueue<PtuCommand> ptu_commands;      // loop -> ptu-driver
   LatestBox<PtuState> ptu_state;           // ptu-driver -> loop
   LatestBox<GazeObservation> gaze;         // camera-capture (FDM) or the simulator -> loop
+  LatestBox<RobotActivity> robot;          // loop -> the simulator (what the robot does)
 
   Doorbell particle_filter_bell;  // rung when a scan is queued
   Doorbell srm_bell;              // rung when bodies or heads are queued

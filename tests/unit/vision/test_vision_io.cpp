@@ -3,6 +3,8 @@
 // loopback.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -83,8 +85,10 @@ TEST(CameraHeadSource, TracksTheHeadOfARecordedSequence) {
   EXPECT_EQ(visible, 3);
   EXPECT_TRUE(source.finished());
   EXPECT_FALSE(source.last().searched);  // the last frames were tracked in a region
-  // The camera looks back along −x from x = 1.5 m: the person is in front of it.
-  EXPECT_LT(o.x_m, c.frames.camera.x_m);
+  // The person is in front of the camera (along its heading in the room frame).
+  const Pose2& cam = c.frames.camera;
+  EXPECT_GT((o.x_m - cam.x_m) * std::cos(cam.yaw_rad) + (o.y_m - cam.y_m) * std::sin(cam.yaw_rad),
+            0.3);
 }
 
 int udp_sender() { return ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0); }

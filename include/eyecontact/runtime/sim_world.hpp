@@ -1,0 +1,77 @@
+#pragma once
+// The simulated lab around the daemon in `--sim` (issue 7): the virtual participant of
+// src/sim stepped at the camera rate on the camera-capture thread, as the daemon's HeadSource.
+// Each frame it reads what the robot does (Channels::robot: the running actions and the measured
+// pan, published by the loop), steps the participant, moves their body in the URG emulator's
+// scene (so the laser driver parses real SCIP frames of them), returns the head tracker's view of
+// their head (≈ 3° error, lost beyond ±90°) and publishes the FDM's verdict (Channels::gaze).
+// `truth` records (10 Hz) keep the participant's real pose and gaze for later comparison.
+
+#include <array>
+#include <memory>
+#include <mutex>
+
+#include "eyecontact/core/clock.hpp"
+#include "eyecontact/core/config.hpp"
+#include "eyecontact/core/latest_box.hpp"
+#include "eyecontact/core/record_sink.hpp"
+#include "eyecontact/devices/scip/urg_emulator.hpp"
+#include "eyecontact/sim/participant.hpp"
+#include "eyecontact/sim/room.hpp"
+#include "eyecontact/sim/sensors.hpp"
+#include "eyecontact/vision/head_source.hpp"
+
+namespace eyecontact {
+
+// The emulator's scene behind a mutex: the emulator thread casts rays, the simulator moves people.
+class SharedScene final : public scip::RangeSource {
+ public:
+  explicit SharedScene(scip::RoomSceneConfig c) : scene_(std::move(c)) {}
+  void fill(std::span<std::uint16_t> ranges_by_step, Nanos scan_start) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    scene_.fill(ranges_by_step, scan_start);
+  }
+  void set_ellipses(std::span<const scip::SceneEllipse> e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    scene_.set_ellipses(e);
+  }
+
+ private:
+  std::mutex mutex_;
+  scip::RoomScene scene_;
+};
+
+class SimWorld final : public HeadSource {
+ public:
+  SimWorld(const Config& config, SharedScene& scene, Clock& clock);
+  // Before the threads start: where to read the robot's activity and publish the FDM, and where
+  // the truth records go (session time from `origin`).
+  void attach(LatestBox<RobotActivity>& robot, LatestBox<GazeObservation>& gaze,
+              RecordSink* records, Nanos origin);
+
+  // One camera frame: waits for its time, steps the world, returns the head observation.
+  bool read(HeadObservation& out, std::chrono::milliseconds timeout) override;
+
+  const sim::ParticipantState& truth() const { return participant_.state(); }
+
+ private:
+  sim::SimRoom room_;
+  sim::VirtualParticipant participant_;
+  sim::HeadSensor head_sensor_;
+  sim::FdmModel fdm_;
+  sim::LaserSceneParams scene_params_;
+  SharedScene& scene_;
+  Clock& clock_;
+  Nanos frame_;
+  Nanos next_frame_{0};
+  bool started_ = false;
+  LatestBox<RobotActivity>* robot_ = nullptr;
+  LatestBox<GazeObservation>* gaze_ = nullptr;
+  RecordSink* records_ = nullptr;
+  Nanos origin_{0};
+  RobotActivity activity_;
+  std::array<scip::SceneEllipse, 2> people_{};
+  int frames_ = 0;
+};
+
+}  // namespace eyecontact

@@ -1,0 +1,67 @@
+#include "eyecontact/runtime/sim_world.hpp"
+
+#include <algorithm>
+
+#include "eyecontact/core/record.hpp"
+
+namespace eyecontact {
+
+SimWorld::SimWorld(const Config& config, SharedScene& scene, Clock& clock)
+    : room_(sim::SimRoomParams::from_config(config)),
+      participant_(room_, sim::ParticipantParams::from_config(config)),
+      head_sensor_(room_, sim::HeadSensorParams::from_config(config)),
+      fdm_(room_, sim::FdmModelParams::from_config(config)),
+      scene_params_(sim::LaserSceneParams::from_config(config)),
+      scene_(scene),
+      clock_(clock),
+      frame_(from_seconds(1.0 / config.loop.rate_hz)) {}
+
+void SimWorld::attach(LatestBox<RobotActivity>& robot, LatestBox<GazeObservation>& gaze,
+                      RecordSink* records, Nanos origin) {
+  robot_ = &robot;
+  gaze_ = &gaze;
+  records_ = records;
+  origin_ = origin;
+}
+
+bool SimWorld::read(HeadObservation& out, std::chrono::milliseconds timeout) {
+  const Nanos now = clock_.now();
+  if (!started_) {
+    next_frame_ = now;
+    started_ = true;
+  }
+  if (next_frame_ > now + timeout) {
+    clock_.sleep_until(now + timeout);
+    return false;
+  }
+  if (next_frame_ > now) clock_.sleep_until(next_frame_);
+  const Nanos stamp = next_frame_;
+  next_frame_ += frame_;
+  if (robot_ != nullptr) robot_->take(activity_);
+  sim::ParticipantInput in;
+  for (std::size_t i = 0; i < 4; ++i) in.acting[i] = activity_.acting[i];
+  in.robot_head_yaw_rad = room_.robot_head_yaw_rad(activity_.pan_rad);
+  const double dt_s = to_seconds(frame_);
+  // The participant sees the robot face them when the head points at their head.
+  in.robot_faces_participant =
+      room_.robot_faces(participant_.state().head_position(), in.robot_head_yaw_rad,
+                        deg_to_rad(15.0));
+  const sim::ParticipantState& truth = participant_.step(in, dt_s);
+  const std::size_t n = sim::scene_people(truth, scene_params_, people_);
+  scene_.set_ellipses(std::span<const scip::SceneEllipse>(people_.data(), n));
+  if (gaze_ != nullptr) {
+    GazeObservation g;
+    g.stamp = stamp;
+    g.crossing = fdm_.frontal_face(truth, activity_.pan_rad);
+    g.confidence = g.crossing ? 1.0 : 0.0;
+    gaze_->publish(g);
+  }
+  if (records_ != nullptr && frames_++ % 3 == 0) {
+    Record r = sim::make_truth_record(to_seconds(stamp - origin_), truth);
+    records_->submit(r);
+  }
+  out = head_sensor_.observe(truth, stamp, dt_s);
+  return true;
+}
+
+}  // namespace eyecontact
