@@ -8,6 +8,8 @@
 #include "eyecontact/devices/scip/urg_emulator.hpp"
 #include "eyecontact/devices/serial/link.hpp"
 #include "eyecontact/runtime/sim_world.hpp"
+#include "eyecontact/vision/camera_sources.hpp"
+#include "eyecontact/vision/udp_head_source.hpp"
 #include "eyecontact/tracking/ellipse_body_tracker.hpp"
 
 namespace eyecontact {
@@ -91,6 +93,22 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
     ptu_ = std::make_unique<ptu::PtuDriver>(make_link(ptu_port_, c.devices.ptu.baud), clock, po);
   }
   tracker_ = std::make_unique<EllipseBodyTracker>(tracker_params(c));
+  // HDTM on the robot: the camera pipeline or head poses from another tracker over UDP
+  // (vision.source). A missing model or an unbindable port throws: the daemon refuses to start.
+  if (!sim) {
+    switch (c.vision.source) {
+      case HeadInput::kCamera:
+        head_ = std::make_unique<vision::CameraHeadSource>(c, clock);
+        head_kind_ = "camera " + c.vision.camera.device;
+        break;
+      case HeadInput::kUdp:
+        head_ = std::make_unique<vision::UdpHeadSource>(c, clock);
+        head_kind_ = fmt::format("UDP {}:{}", c.vision.udp.bind, c.vision.udp.port);
+        break;
+      case HeadInput::kNone:
+        break;
+    }
+  }
 }
 
 Devices::~Devices() {
@@ -106,7 +124,7 @@ Components Devices::components() const {
   k.laser = laser_.get();
   k.body_tracker = tracker_.get();
   k.ptu = ptu_.get();
-  k.head = sim_world_.get();
+  k.head = sim_world_ ? static_cast<HeadSource*>(sim_world_.get()) : head_.get();
   return k;
 }
 
@@ -114,7 +132,9 @@ std::string Devices::describe() const {
   return fmt::format("laser {}{}, PTU {}{}, body tracker on{}", laser_ ? laser_port_ : "none",
                      laser_emulator_ ? " (emulated URG-04LX)" : "", ptu_ ? ptu_port_ : "none",
                      ptu_emulator_ ? " (emulated PTU-D46)" : "",
-                     sim_world_ ? ", virtual participant (head tracker, FDM) on" : "");
+                     sim_world_ ? ", virtual participant (head tracker, FDM) on"
+                     : head_    ? ", head pose from " + head_kind_
+                                : std::string(", no head input"));
 }
 
 }  // namespace eyecontact

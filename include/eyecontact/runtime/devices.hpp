@@ -11,6 +11,7 @@
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
+#include "eyecontact/vision/head_source.hpp"
 
 namespace eyecontact {
 
@@ -45,6 +46,8 @@ class Devices {
  private:
   std::unique_ptr<SharedScene> scene_;
   std::unique_ptr<SimWorld> sim_world_;
+  std::unique_ptr<HeadSource> head_;  // the robot's HDTM (vision.source)
+  std::string head_kind_;
   std::unique_ptr<scip::UrgEmulator> laser_emulator_;
   std::unique_ptr<ptu::PtuEmulator> ptu_emulator_;
   std::unique_ptr<scip::UrgDriver> laser_;
