@@ -6,6 +6,10 @@ eyecontact_test(test_daemon
   LABELS threaded integration
   TIMEOUT 300)
 target_compile_definitions(test_daemon PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")
+# Sanitized daemons run several times slower: time limits meant for the release binary scale.
+if(EYECONTACT_SANITIZE)
+  target_compile_definitions(test_daemon PRIVATE EYECONTACT_SLOW_BUILD=1)
+endif()
 add_dependencies(test_daemon eyecontactd)
 
 # The systemd unit, checked by systemd's own tools (skipped where systemd-analyze is missing).

@@ -29,6 +29,11 @@ namespace fs = std::filesystem;
 using test_support::Process;
 
 const std::string kDaemon = EYECONTACTD_PATH;
+#ifdef EYECONTACT_SLOW_BUILD
+constexpr auto kPromptStop = 4s;  // sanitizers: the same shutdown, several times slower
+#else
+constexpr auto kPromptStop = 1s;  // the release binary's promise
+#endif
 
 std::vector<nlohmann::json> read_events(const fs::path& file) {
   std::ifstream in(file);
@@ -36,6 +41,21 @@ std::vector<nlohmann::json> read_events(const fs::path& file) {
   std::string line;
   while (std::getline(in, line)) out.push_back(nlohmann::json::parse(line));
   return out;
+}
+
+// Waits until the session's record shows the loop running (its first `state` record), so a
+// signal hits a running session however slowly the binary starts (sanitizer builds).
+bool wait_until_running(const fs::path& events, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream in(events);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.find("\"type\":\"state\"") != std::string::npos) return true;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
 }
 
 fs::path only_session(const std::string& log_dir) {
@@ -139,13 +159,14 @@ TEST(Daemon, FastSimulationWritesACompleteSessionFolder) {
 TEST(Daemon, SigtermEndsTheSessionWithinOneSecondWithTheRecordClosed) {
   test_support::TempDir dir;
   Process p(kDaemon, {"--sim", "--duration", "60", "--log-dir", dir.path(), "--session", "s1"});
-  std::this_thread::sleep_for(700ms);
+  ASSERT_TRUE(wait_until_running(fs::path(dir.path()) / "s1" / "events.jsonl", 60s)) << p.err();
+  std::this_thread::sleep_for(300ms);
   const auto t0 = std::chrono::steady_clock::now();
   p.signal(SIGTERM);
   const int code = p.wait_exit(5s);
   const auto took = std::chrono::steady_clock::now() - t0;
   EXPECT_EQ(code, 0) << p.err();
-  EXPECT_LT(took, 1s);
+  EXPECT_LT(took, kPromptStop);
   const auto events = read_events(fs::path(dir.path()) / "s1" / "events.jsonl");
   ASSERT_GE(events.size(), 2u);
   EXPECT_EQ(events.back()["type"], "session_end");
@@ -157,7 +178,7 @@ TEST(Daemon, SigtermEndsTheSessionWithinOneSecondWithTheRecordClosed) {
 TEST(Daemon, SigintToo) {
   test_support::TempDir dir;
   Process p(kDaemon, {"--sim", "--duration", "60", "--log-dir", dir.path(), "--session", "s2"});
-  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(wait_until_running(fs::path(dir.path()) / "s2" / "events.jsonl", 60s)) << p.err();
   p.signal(SIGINT);
   EXPECT_EQ(p.wait_exit(2s), 0);
   const auto events = read_events(fs::path(dir.path()) / "s2" / "events.jsonl");
@@ -167,7 +188,8 @@ TEST(Daemon, SigintToo) {
 TEST(Daemon, SigkillLeavesOnlyCompleteRecords) {
   test_support::TempDir dir;
   Process p(kDaemon, {"--sim", "--duration", "60", "--log-dir", dir.path(), "--session", "k"});
-  std::this_thread::sleep_for(800ms);
+  ASSERT_TRUE(wait_until_running(fs::path(dir.path()) / "k" / "events.jsonl", 60s)) << p.err();
+  std::this_thread::sleep_for(300ms);
   p.signal(SIGKILL);
   EXPECT_EQ(p.wait_exit(5s), 128 + SIGKILL);
   std::ifstream in(fs::path(dir.path()) / "k" / "events.jsonl");
