@@ -154,14 +154,7 @@ void Behaviour::dispatch(const Command& c, Nanos now) {
           pending_speech_ = true;
           pending_speech_seq_ = c.seq;
           pending_speech_end_ = now + from_seconds(r.duration_s);
-          Record rec(to_seconds(now - origin_), "speech");
-          rec.field("seq", std::uint64_t{r.seq})
-              .field("text", r.text.view())
-              .field("wav", file_name(r.wav_path.view()))
-              .field("duration_s", r.duration_s, 3)
-              .field("played", r.played)
-              .field("ok", r.ok);
-          records_.submit(rec);
+          write_speech_record(now, r);
         }
       }
       return;
@@ -172,6 +165,18 @@ void Behaviour::dispatch(const Command& c, Nanos now) {
       blink_end_ = now + from_seconds(c.duration_s);
       return;
   }
+}
+
+void Behaviour::write_speech_record(Nanos now, const output::UtteranceResult& r) {
+  Record rec(to_seconds(now - origin_), "speech");
+  rec.field("seq", std::uint64_t{r.seq})
+      .field("text", r.text.view())
+      .field("wav", file_name(r.wav_path.view()))
+      .field("duration_s", r.duration_s, 3)
+      .field("played", r.played)
+      .field("ok", r.ok);
+  if (!r.ok) rec.field("error", r.error.view());
+  records_.submit(rec);
 }
 
 void Behaviour::poll_speech(Nanos now) {
@@ -186,15 +191,7 @@ void Behaviour::poll_speech(Nanos now) {
   output::UtteranceResult& r = scratch_->result;
   while (ports_.speaker->poll(r)) {
     speech_done_seq_ = r.seq;
-    Record rec(to_seconds(now - origin_), "speech");
-    rec.field("seq", std::uint64_t{r.seq})
-        .field("text", r.text.view())
-        .field("wav", file_name(r.wav_path.view()))
-        .field("duration_s", r.duration_s, 3)
-        .field("played", r.played)
-        .field("ok", r.ok);
-    if (!r.ok) rec.field("error", r.error.view());
-    records_.submit(rec);
+    write_speech_record(now, r);
   }
 }
 

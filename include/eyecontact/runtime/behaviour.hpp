@@ -25,6 +25,7 @@ namespace eyecontact {
 namespace output {
 class Speaker;
 class EyeDisplay;
+struct UtteranceResult;
 }  // namespace output
 
 struct WorldSnapshot;
@@ -56,6 +57,7 @@ class Behaviour {
  private:
   void dispatch(const Command& c, Nanos now);
   void poll_speech(Nanos now);
+  void write_speech_record(Nanos now, const output::UtteranceResult& r);
   void publish_eyes(Nanos now, const WorldSnapshot& world);
 
   FsmParams params_;
