@@ -24,6 +24,7 @@
 #include "eyecontact/output/eye_display.hpp"
 #include "eyecontact/output/eye_renderer.hpp"
 #include "registry.hpp"
+#include "tool_config.hpp"
 
 namespace {
 
@@ -146,15 +147,9 @@ int run_window(const EyesOptions& o, const EyesConfig& e) {
 }
 
 int run_eyes(const EyesOptions& o) {
-  Config config;
-  try {
-    config = o.config.empty()
-                 ? parse_config(embedded::kRobotYaml, std::string(embedded::kRobotName))
-                 : load_config_file(o.config);
-  } catch (const ConfigError& e) {
-    std::cerr << e.what() << "\n";
-    return 78;
-  }
+  const std::optional<Config> loaded = apps::load_tool_config(o.config);
+  if (!loaded) return 78;
+  const Config& config = *loaded;
   const EyesConfig& e = config.output.eyes;
   if (o.png.empty() && o.strip.empty() && !o.window) {
     std::cerr << "eyecontact eyes: nothing to do: give --png, --strip or --window\n";

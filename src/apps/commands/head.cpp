@@ -28,6 +28,7 @@
 #include "eyecontact/vision/face_analyzer.hpp"
 #include "eyecontact/vision/head_tracker.hpp"
 #include "registry.hpp"
+#include "tool_config.hpp"
 
 namespace {
 
@@ -150,15 +151,9 @@ void bench(const HeadOptions& o, HeadTracker& tracker, const Config& config, con
 
 int run_head(const HeadOptions& o) {
   const std::string me = "eyecontact head";
-  Config config;
-  try {
-    config = o.config.empty()
-                 ? parse_config(embedded::kRobotYaml, std::string(embedded::kRobotName))
-                 : load_config_file(o.config);
-  } catch (const ConfigError& e) {
-    std::cerr << e.what() << "\n";
-    return 78;
-  }
+  const std::optional<Config> loaded = apps::load_tool_config(o.config);
+  if (!loaded) return 78;
+  const Config& config = *loaded;
   if (o.bench) cv::setNumThreads(1);
   std::unique_ptr<HeadTracker> tracker;
   try {

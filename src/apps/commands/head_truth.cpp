@@ -24,6 +24,7 @@
 #include "eyecontact/vision/head_tracker.hpp"
 #include "eyecontact/vision/head_truth.hpp"
 #include "registry.hpp"
+#include "tool_config.hpp"
 
 namespace {
 
@@ -53,15 +54,9 @@ int run_head_truth(const TruthOptions& o) {
     std::cerr << me << ": --dictionary: allowed 4x4_50, 4x4_100, 5x5_100, 6x6_250, aruco_original\n";
     return 2;
   }
-  Config config;
-  try {
-    config = o.config.empty()
-                 ? parse_config(embedded::kRobotYaml, std::string(embedded::kRobotName))
-                 : load_config_file(o.config);
-  } catch (const ConfigError& e) {
-    std::cerr << e.what() << "\n";
-    return 78;
-  }
+  const std::optional<Config> loaded = apps::load_tool_config(o.config);
+  if (!loaded) return 78;
+  const Config& config = *loaded;
   std::unique_ptr<HeadTracker> tracker;
   try {
     tracker = std::make_unique<HeadTracker>(HeadTrackerOptions::from_config(config));

@@ -15,6 +15,7 @@
 #include "eyecontact/output/speaker.hpp"
 #include "eyecontact/output/wav.hpp"
 #include "registry.hpp"
+#include "tool_config.hpp"
 
 namespace {
 
@@ -30,15 +31,9 @@ struct SayOptions {
 
 int run_say(const SayOptions& o) {
   using namespace eyecontact;
-  Config config;
-  try {
-    config = o.config.empty()
-                 ? parse_config(embedded::kRobotYaml, std::string(embedded::kRobotName))
-                 : load_config_file(o.config);
-  } catch (const ConfigError& e) {
-    std::cerr << e.what() << "\n";
-    return 78;
-  }
+  const std::optional<Config> loaded = apps::load_tool_config(o.config);
+  if (!loaded) return 78;
+  const Config& config = *loaded;
   const SpeechConfig& s = config.output.speech;
   const std::string text = o.text.empty() ? s.text : o.text;
   const std::string voice = o.voice.empty() ? s.voice : o.voice;

@@ -29,6 +29,7 @@
 #include "eyecontact/devices/scip/urg04lx.hpp"
 #include "eyecontact/tracking/ellipse_body_tracker.hpp"
 #include "registry.hpp"
+#include "tool_config.hpp"
 
 namespace {
 
@@ -111,15 +112,9 @@ int run_track(const TrackOptions& o) {
   using namespace eyecontact;
   const std::string me = "eyecontact track";
 
-  Config config;
-  try {
-    config = o.config.empty()
-                 ? parse_config(embedded::kRobotYaml, std::string(embedded::kRobotName))
-                 : load_config_file(o.config);
-  } catch (const ConfigError& e) {
-    std::cerr << e.what() << "\n";
-    return 78;
-  }
+  const std::optional<Config> loaded = apps::load_tool_config(o.config);
+  if (!loaded) return 78;
+  const Config& config = *loaded;
 
   std::unique_ptr<std::FILE, FileCloser> file(std::fopen(o.capture.c_str(), "rb"));
   if (!file) {
