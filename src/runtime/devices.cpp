@@ -7,6 +7,9 @@
 #include "eyecontact/devices/scip/urg_driver.hpp"
 #include "eyecontact/devices/scip/urg_emulator.hpp"
 #include "eyecontact/devices/serial/link.hpp"
+#include "eyecontact/devices/serial/model_link.hpp"
+#include "eyecontact/devices/ptu/model.hpp"
+#include "eyecontact/devices/scip/urg_model.hpp"
 #include "eyecontact/runtime/sim_world.hpp"
 #include "eyecontact/vision/camera_sources.hpp"
 #include "eyecontact/vision/udp_head_source.hpp"
@@ -39,6 +42,17 @@ scip::SceneEllipse person_in_laser_frame(const Config& c) {
   return e;
 }
 
+// The URG emulator's room with the seated person (the virtual participant moves them).
+scip::RoomSceneConfig sim_room_scene(const Config& c) {
+  scip::RoomSceneConfig room;
+  room.width_m = c.sim.room_width_m;
+  room.depth_m = c.sim.room_depth_m;
+  room.ellipses.push_back(person_in_laser_frame(c));
+  room.range_noise_scale = 0.5;  // the datasheet's accuracy as a 2σ bound
+  room.noise_seed = c.sim.seed;
+  return room;
+}
+
 BodyTrackerParams tracker_params(const Config& c) {
   BodyTrackerParams p;
   p.laser_pose = c.frames.laser;
@@ -57,18 +71,35 @@ BodyTrackerParams tracker_params(const Config& c) {
 
 }  // namespace
 
-Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder, Clock& clock)
+Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder, Clock& clock,
+                 bool lockstep)
     : laser_port_(c.devices.laser.port), ptu_port_(c.devices.ptu.port) {
-  if (sim) {
+  lockstep = lockstep && sim;
+  std::unique_ptr<serial::Link> laser_link, ptu_link;
+  if (lockstep) {
+    // Fast simulation: the same drivers and device models, joined in-process (ModelLink) on
+    // device clocks that follow the session's virtual clock.
+    laser_clock_ = std::make_unique<DeviceClock>(clock);
+    ptu_clock_ = std::make_unique<DeviceClock>(clock);
+    scene_ = std::make_unique<SharedScene>(sim_room_scene(c));
+    sim_world_ = std::make_unique<SimWorld>(c, *scene_, clock);
+    scip::UrgModelConfig um;
+    um.seed = c.sim.seed;
+    um.boot_time = clock.now();
+    urg_model_ = std::make_unique<scip::UrgModel>(um, *scene_);
+    ptu::Params pp;
+    pp.power_up_homing = from_seconds(c.sim.homing_s);
+    ptu_model_ = std::make_unique<ptu::PtuModel>(pp, ptu::Faults{}, clock.now());
+    laser_port_ = "in-process URG-04LX model";
+    ptu_port_ = "in-process PTU-D46 model";
+    laser_link = std::make_unique<serial::ModelLink<scip::UrgModel>>(*urg_model_, *laser_clock_,
+                                                                     laser_port_);
+    ptu_link = std::make_unique<serial::ModelLink<ptu::PtuModel>>(*ptu_model_, *ptu_clock_,
+                                                                  ptu_port_);
+  } else if (sim) {
     laser_port_ = (folder / "laser.pty").string();
     ptu_port_ = (folder / "ptu.pty").string();
-    scip::RoomSceneConfig room;
-    room.width_m = c.sim.room_width_m;
-    room.depth_m = c.sim.room_depth_m;
-    room.ellipses.push_back(person_in_laser_frame(c));
-    room.range_noise_scale = 0.5;  // the datasheet's accuracy as a 2σ bound
-    room.noise_seed = c.sim.seed;
-    scene_ = std::make_unique<SharedScene>(room);
+    scene_ = std::make_unique<SharedScene>(sim_room_scene(c));
     // The virtual participant moves the person in this scene from the camera-capture thread.
     sim_world_ = std::make_unique<SimWorld>(c, *scene_, clock);
     scip::UrgEmulatorConfig ue;
@@ -84,13 +115,16 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
   if (laser_port_ != "none") {
     scip::UrgDriverConfig dc;
     if (c.devices.capture) dc.capture_path = (folder / "laser.scip").string();
-    laser_ = std::make_unique<scip::UrgDriver>(make_link(laser_port_, c.devices.laser.baud), clock,
-                                               dc);
+    if (!laser_link) laser_link = make_link(laser_port_, c.devices.laser.baud);
+    laser_ = std::make_unique<scip::UrgDriver>(std::move(laser_link),
+                                               laser_clock_ ? *laser_clock_ : clock, dc);
   }
   if (ptu_port_ != "none") {
     ptu::PtuDriverOptions po;
     if (c.devices.capture) po.capture_path = (folder / "ptu.log").string();
-    ptu_ = std::make_unique<ptu::PtuDriver>(make_link(ptu_port_, c.devices.ptu.baud), clock, po);
+    if (!ptu_link) ptu_link = make_link(ptu_port_, c.devices.ptu.baud);
+    ptu_ = std::make_unique<ptu::PtuDriver>(std::move(ptu_link), ptu_clock_ ? *ptu_clock_ : clock,
+                                            po);
   }
   tracker_ = std::make_unique<EllipseBodyTracker>(tracker_params(c));
   // HDTM on the robot: the camera pipeline or head poses from another tracker over UDP
@@ -117,6 +151,8 @@ Devices::~Devices() {
   ptu_.reset();
   laser_emulator_.reset();
   ptu_emulator_.reset();
+  urg_model_.reset();
+  ptu_model_.reset();
 }
 
 Components Devices::components() const {

@@ -20,17 +20,20 @@ Channels::Channels(const QueueConfig& q)
 
 namespace {
 
-// Time a source waits for its device inside one step; short, so that stop is prompt.
+// Time a threaded source waits for its device inside one step; short, so that stop is prompt.
+// In lockstep the wait is 0: a step polls what the devices hold at the tick's time.
 constexpr auto kSourceWait = 50ms;
+constexpr auto kPtuIdleWait = 20ms;
 
 class LaserCaptureStage final : public Stage {
  public:
-  LaserCaptureStage(Channels& ch, LaserSource* src) : ch_(ch), src_(src) {}
+  LaserCaptureStage(Channels& ch, LaserSource* src, const std::chrono::milliseconds& wait)
+      : ch_(ch), src_(src), wait_(wait) {}
   std::string_view name() const override { return "laser-capture"; }
   Doorbell& bell() override { return ch_.idle_bell; }
   std::size_t step(Nanos) override {
     if (!src_) return 0;
-    if (!src_->read(scan_, kSourceWait)) return 0;
+    if (!src_->read(scan_, wait_)) return 0;
     ch_.scans.try_push(scan_);
     ch_.particle_filter_bell.ring();
     return 1;
@@ -39,6 +42,7 @@ class LaserCaptureStage final : public Stage {
  private:
   Channels& ch_;
   LaserSource* src_;
+  const std::chrono::milliseconds& wait_;
   LaserScan scan_;
 };
 
@@ -92,12 +96,13 @@ class ParticleFilterStage final : public Stage {
 
 class CameraCaptureStage final : public Stage {
  public:
-  CameraCaptureStage(Channels& ch, HeadSource* src) : ch_(ch), src_(src) {}
+  CameraCaptureStage(Channels& ch, HeadSource* src, const std::chrono::milliseconds& wait)
+      : ch_(ch), src_(src), wait_(wait) {}
   std::string_view name() const override { return "camera-capture"; }
   Doorbell& bell() override { return ch_.idle_bell; }
   std::size_t step(Nanos) override {
     if (!src_) return 0;
-    if (!src_->read(head_, kSourceWait)) return 0;
+    if (!src_->read(head_, wait_)) return 0;
     ch_.heads.publish(head_);
     ch_.heads_to_srm.try_push(head_);
     ch_.srm_bell.ring();
@@ -107,6 +112,7 @@ class CameraCaptureStage final : public Stage {
  private:
   Channels& ch_;
   HeadSource* src_;
+  const std::chrono::milliseconds& wait_;
   HeadObservation head_;
 };
 
@@ -158,7 +164,8 @@ class SrmStage final : public Stage {
 
 class PtuDriverStage final : public Stage {
  public:
-  PtuDriverStage(Channels& ch, PanTiltUnit* ptu) : ch_(ch), ptu_(ptu) {}
+  PtuDriverStage(Channels& ch, PanTiltUnit* ptu, const std::chrono::milliseconds& wait)
+      : ch_(ch), ptu_(ptu), wait_(wait) {}
   std::string_view name() const override { return "ptu-driver"; }
   Doorbell& bell() override { return ch_.ptu_bell; }
   std::size_t step(Nanos) override {
@@ -167,7 +174,7 @@ class PtuDriverStage final : public Stage {
       ++n;
       if (ptu_) ptu_->command(cmd_);
     }
-    if (ptu_ && ptu_->poll(state_, n ? 0ms : 20ms)) {
+    if (ptu_ && ptu_->poll(state_, n ? 0ms : std::min(wait_, std::chrono::milliseconds(kPtuIdleWait)))) {
       ch_.ptu_state.publish(state_);
       ++n;
     }
@@ -177,6 +184,7 @@ class PtuDriverStage final : public Stage {
  private:
   Channels& ch_;
   PanTiltUnit* ptu_;
+  const std::chrono::milliseconds& wait_;
   PtuCommand cmd_;
   PtuState state_;
 };
@@ -234,12 +242,12 @@ Pipeline::Pipeline(const QueueConfig& queues, Components components, const Clock
                    RecordSink* records, Nanos origin, Nanos frame)
     : channels_(queues), components_(components), clock_(clock) {
   // Data-flow order: sources first, so that lockstep mode moves a scan through in one tick.
-  stages_[0] = std::make_unique<LaserCaptureStage>(channels_, components_.laser);
-  stages_[1] = std::make_unique<CameraCaptureStage>(channels_, components_.head);
+  stages_[0] = std::make_unique<LaserCaptureStage>(channels_, components_.laser, source_wait_);
+  stages_[1] = std::make_unique<CameraCaptureStage>(channels_, components_.head, source_wait_);
   stages_[2] = std::make_unique<ParticleFilterStage>(channels_, components_.body_tracker, records,
                                                      origin);
   stages_[3] = std::make_unique<SrmStage>(channels_, components_.srm, records, origin, frame);
-  stages_[4] = std::make_unique<PtuDriverStage>(channels_, components_.ptu);
+  stages_[4] = std::make_unique<PtuDriverStage>(channels_, components_.ptu, source_wait_);
 }
 
 Pipeline::~Pipeline() { stop_threads(); }
@@ -252,6 +260,7 @@ std::array<Stage*, Pipeline::kStages> Pipeline::stages() {
 
 void Pipeline::start_threads() {
   if (threaded_) return;
+  source_wait_ = kSourceWait;
   for (std::size_t i = 0; i < kStages; ++i) {
     workers_[i] = std::make_unique<Worker>(*stages_[i], clock_);
     workers_[i]->start();
@@ -265,6 +274,7 @@ void Pipeline::stop_threads() {
   channels_.idle_bell.ring();
   for (auto& w : workers_) w->join();
   threaded_ = false;
+  source_wait_ = std::chrono::milliseconds(0);
 }
 
 void Pipeline::step_all(Nanos now) {

@@ -3,9 +3,11 @@
 // clocks: components take a Clock& and ask it, so the same code runs on the robot (steady),
 // against wall time (log stamps) or in lockstep simulation on a virtual clock.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <limits>
 
 namespace eyecontact {
 
@@ -57,6 +59,23 @@ class VirtualClock final : public Clock {
 
  private:
   std::atomic<std::int64_t> now_ns_;
+};
+
+// A device's time in lockstep simulation: never behind the session's clock, and moved ahead of it
+// only by the device's own waits (a driver awaiting a reply during bring-up, a reconnect
+// backoff). The session clock itself is never moved, so a device's dialogue cannot shift the
+// loop's time; the device simply lives slightly in the future until the session catches up.
+// One thread (the device's stage).
+class DeviceClock final : public Clock {
+ public:
+  explicit DeviceClock(const Clock& session) : session_(session) {}
+  Nanos now() const override { return std::max(session_.now(), own_); }
+  void sleep_until(Nanos t) override { own_ = std::max(own_, t); }
+  bool is_virtual() const override { return true; }
+
+ private:
+  const Clock& session_;
+  Nanos own_{std::numeric_limits<std::int64_t>::min()};
 };
 
 }  // namespace eyecontact

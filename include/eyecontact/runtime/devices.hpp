@@ -19,10 +19,12 @@ namespace scip {
 class RoomScene;
 class UrgEmulator;
 class UrgDriver;
+class UrgModel;
 }  // namespace scip
 namespace ptu {
 class PtuEmulator;
 class PtuDriver;
+class PtuModel;
 }  // namespace ptu
 class EllipseBodyTracker;
 class SharedScene;
@@ -31,8 +33,11 @@ class SimWorld;
 class Devices {
  public:
   // sim: start the emulators first. Throws std::runtime_error when an emulator cannot be made.
+  // sim + lockstep (`--sim --fast`): no ptys and no emulator threads; the drivers talk to the
+  // device models in-process (serial::ModelLink), each device on its own DeviceClock following
+  // `clock` (the session's virtual clock).
   Devices(const Config& config, bool sim, const std::filesystem::path& session_folder,
-          Clock& device_clock);
+          Clock& clock, bool lockstep = false);
   ~Devices();
   Devices(const Devices&) = delete;
   Devices& operator=(const Devices&) = delete;
@@ -44,12 +49,15 @@ class Devices {
   std::string describe() const;
 
  private:
+  std::unique_ptr<DeviceClock> laser_clock_, ptu_clock_;  // lockstep only
   std::unique_ptr<SharedScene> scene_;
   std::unique_ptr<SimWorld> sim_world_;
   std::unique_ptr<HeadSource> head_;  // the robot's HDTM (vision.source)
   std::string head_kind_;
   std::unique_ptr<scip::UrgEmulator> laser_emulator_;
   std::unique_ptr<ptu::PtuEmulator> ptu_emulator_;
+  std::unique_ptr<scip::UrgModel> urg_model_;  // lockstep only
+  std::unique_ptr<ptu::PtuModel> ptu_model_;
   std::unique_ptr<scip::UrgDriver> laser_;
   std::unique_ptr<ptu::PtuDriver> ptu_;
   std::unique_ptr<EllipseBodyTracker> tracker_;

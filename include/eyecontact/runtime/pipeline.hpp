@@ -128,6 +128,8 @@ class Pipeline {
   std::array<std::unique_ptr<Stage>, kStages> stages_;
   std::array<std::unique_ptr<Worker>, kStages> workers_;
   bool threaded_ = false;
+  // How long a source stage waits for its device: 50 ms threaded, 0 (poll) in lockstep.
+  std::chrono::milliseconds source_wait_{0};
 };
 
 }  // namespace eyecontact

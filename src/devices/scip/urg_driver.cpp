@@ -563,6 +563,7 @@ bool UrgDriver::handle_stream_reply(LaserScan& out) {
 
 bool UrgDriver::read(LaserScan& out, milliseconds timeout) {
   const Nanos deadline = clock_.now() + timeout;
+  bool polled = false;
   for (;;) {
     Nanos now = clock_.now();
     if (state_ != State::kStreaming) {
@@ -591,14 +592,17 @@ bool UrgDriver::read(LaserScan& out, milliseconds timeout) {
                  config_.reconnect);
       continue;
     }
-    if (now >= deadline) {
+    // read(…, 0 ms) polls: one look at what the link holds now, without waiting (lockstep).
+    const bool poll_now = timeout.count() == 0 && !polled;
+    if (now >= deadline && !poll_now) {
       publish_stats();
       return false;
     }
+    polled = true;
     const Nanos wait =
         std::min({deadline - now, last_scan_time_ + config_.silence_timeout - now,
                   Nanos(kMaxStreamRead)});
-    const auto st = pump(std::max(ceil_ms(wait), milliseconds(1)));
+    const auto st = pump(poll_now ? milliseconds(0) : std::max(ceil_ms(wait), milliseconds(1)));
     if (st == serial::ReadStatus::kClosed || st == serial::ReadStatus::kError) {
       disconnect(link_->error().empty() ? "device went away" : link_->error(),
                  config_.reconnect);
