@@ -6,3 +6,10 @@ add_subdirectory(integration)
 if(EYECONTACT_BENCH)
   add_subdirectory(bench)
 endif()
+
+# tools/eyecontact-review (issue 8): Python unittest on hand-made session folders, run by
+# Debian's interpreter (python3-pandas & co.; another python3 may come first on PATH).
+add_test(NAME review.unit
+         COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/review -v)
+set_tests_properties(review.unit PROPERTIES LABELS "review" TIMEOUT 300
+                     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
