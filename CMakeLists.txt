@@ -59,9 +59,25 @@ if(EYECONTACT_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# Installation: binaries, the robot config, the systemd unit and its user.
+# Installation (docs "Installing"): binaries, the review tool, /etc/eyecontact (the robot config
+# and the per-run session.env), the systemd unit, its user and the udev rules, the BlazeFace
+# model when tools/fetch-models has fetched it. `cpack` (or `cmake --build … --target package`)
+# makes the DEB from the same rules (cmake/Packaging.cmake).
 include(GNUInstallDirs)
 install(TARGETS eyecontactd eyecontact RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES config/eyecontact.yaml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/eyecontact)
+if(EXISTS ${PROJECT_SOURCE_DIR}/tools/eyecontact-review)
+  install(PROGRAMS tools/eyecontact-review DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+# /etc/eyecontact: where it goes is decided when installing, not here (cmake/InstallConfig.cmake).
+install(CODE "set(EYECONTACT_INSTALL_SYSCONFDIR \"${CMAKE_INSTALL_SYSCONFDIR}\")
+set(EYECONTACT_ETC_FILES \"${PROJECT_SOURCE_DIR}/config/eyecontact.yaml;${PROJECT_SOURCE_DIR}/systemd/session.env\")")
+install(SCRIPT cmake/InstallConfig.cmake)
+# systemd and udev read these under the prefix /usr (Debian 12: /usr/lib and /lib are one).
 install(FILES systemd/eyecontactd.service DESTINATION lib/systemd/system)
 install(FILES systemd/eyecontact.sysusers.conf DESTINATION lib/sysusers.d RENAME eyecontact.conf)
+install(FILES systemd/60-eyecontact.rules DESTINATION lib/udev/rules.d)
+# vision.models.blazeface is relative; the unit sets EYECONTACT_MODEL_DIR to this folder's parent.
+install(FILES models/blazeface/face_detection_front_128x128_barracuda.onnx models/blazeface/LICENSE
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/eyecontact/models/blazeface OPTIONAL)
+
+include(cmake/Packaging.cmake)

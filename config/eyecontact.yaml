@@ -86,7 +86,11 @@ vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; R
   landmarks: dlib68       # dlib68 (fine; model trained on non-commercial data) | keypoints
                           # (BlazeFace's 6 keypoints only: Apache-2.0, coarse pose)
   profile_fallback: true  # look for a profile (coarse yaw ±70°) around a face that was lost
-  models:                 # relative paths: cwd, $EYECONTACT_MODEL_DIR, then the source tree
+  mirror_landmarks: true  # dlib68: average the fit with the mirrored face's (mirror-symmetric
+                          # landmarks, 0-40 % less per-frame pose noise) for one more fit
+                          # (≈3.5 ms a frame here)
+  models:                 # relative paths: this file's folder, cwd, $EYECONTACT_MODEL_DIR,
+                          # <prefix>/share/eyecontact (installed), then the source tree
     blazeface: models/blazeface/face_detection_front_128x128_barracuda.onnx  # tools/fetch-models
     dlib68: /usr/share/dlib/shape_predictor_68_face_landmarks.dat            # libdlib-data
     haar: /usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml   # opencv-data
@@ -103,7 +107,9 @@ vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; R
     bind: 127.0.0.1       # IPv4 address; loopback = only trackers on this machine
     port: 5005            # 1 … 65535
   fdm:                    # "a face looks at me" on the forehead camera (paper §4.3)
-    device: none          # forehead camera, as camera.device; none = FDM off
+    device: none          # forehead camera, as camera.device; none = FDM off. Must be
+                          # another device than camera.device; if it cannot be opened at
+                          # start-up the daemon refuses to start
     detector: blazeface   # blazeface (+ the pose thresholds below) | haar (the paper's) | lbp
     hfov_deg: 60          # forehead camera field of view
     max_yaw_deg: 15       # 1 … 90: frontal = |yaw| and |pitch| relative to the line of sight

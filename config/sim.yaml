@@ -38,6 +38,11 @@ output:
 # and camera tripod; the moving head (MR) stands at their right, 70° from straight ahead, the
 # static one (SR) at their left; the paintings are listed under sim.paintings
 # (config/eyecontact.yaml documents every key).
+body:
+  particles: 200          # per person (the robot's config: 600). A seated participant is tracked
+                          # to ≈ 12 mm / 5.5° RMS with 200 against ≈ 10 mm / 5° with 600 (README
+                          # "Simulation"), at a third of the CPU: a study is 192 sessions
+
 frames:
   camera:     {x_m: 0.1, y_m: 0.0, yaw_deg: 0}      # on the laser's tripod, facing the seat
   robot_head: {x_m: 0.79, y_m: 1.13, yaw_deg: 180}  # MR; pan zero looks away from the person

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_subdirectory(unit)
 add_subdirectory(integration)
+add_subdirectory(install)
 if(EYECONTACT_BENCH)
   add_subdirectory(bench)
 endif()

@@ -14,6 +14,12 @@
 namespace {
 
 std::string identifier_check(const std::string& s) { return eyecontact::check_identifier(s); }
+std::string port_check(const std::string& s) { return eyecontact::check_device_port(s); }
+std::string camera_check(const std::string& s) {
+  if (s.empty()) return "must not be empty";
+  if (s.front() == '-') return "a device or file, not an option (a file named -x is ./-x)";
+  return {};
+}
 
 constexpr const char* kFooter = R"(
 Exit codes: 0 ok; 2 bad command line; 70 internal error; 73 the session folder or record
@@ -23,7 +29,13 @@ Examples:
   eyecontactd --sim                                 one simulated session on the embedded config
   eyecontactd --sim --fast --seed 7 --situation OFOV   as fast as the CPU allows
   eyecontactd --condition M2 --participant P07      a study session on the robot
-  eyecontactd --config my.yaml --check-config       validate a config and print the result)";
+  eyecontactd --config my.yaml --check-config       validate a config and print the result
+  eyecontactd --ptu-port none --camera none         a robot session with the laser only
+  eyecontactd --head-udp 5005 --laser-port /dev/ttyACM0   head poses from another tracker
+
+Device flags (--laser-port, --ptu-port, --camera, --head-udp) override the config for this run
+and are not allowed with --sim, whose devices are emulated. A device set to none is disabled:
+its thread idles and nothing is faked.)";
 
 }  // namespace
 
@@ -40,6 +52,8 @@ int main(int argc, char** argv) {
   app.get_formatter()->column_width(34);
 
   std::string config, condition, participant, session, log_dir, situation, log_level;
+  std::string laser_port, ptu_port, camera;
+  int head_udp = 0;
   double duration = 0;
   std::uint64_t seed = 0;
   app.add_option("--config", config,
@@ -72,6 +86,34 @@ int main(int argc, char** argv) {
       ->check(CLI::Validator(
           [](const std::string& s) { return eyecontact::logging::check_levels(s); }, "LEVELS"));
 
+  // Devices for one run. The values are checked as the config reader checks devices.* and
+  // vision.*; a bad one is a bad command line (exit 2).
+  app.add_option("--laser-port", laser_port,
+                 "laser port for this run (devices.laser.port): a device path, tcp:HOST:PORT, or "
+                 "none (laser disabled)")
+      ->check(CLI::Validator(port_check, ""))
+      ->type_name("PATH|none")
+      ->excludes(sim);
+  app.add_option("--ptu-port", ptu_port,
+                 "PTU port for this run (devices.ptu.port): a device path or none (head does not "
+                 "move)")
+      ->check(CLI::Validator(port_check, ""))
+      ->type_name("PATH|none")
+      ->excludes(sim);
+  auto* camera_opt = app.add_option("--camera", camera,
+                                    "head input from this camera (vision.camera.device, "
+                                    "vision.source camera): V4L2 device, index, video file; none: "
+                                    "no head input (vision.source none)")
+                         ->check(CLI::Validator(camera_check, ""))
+                         ->type_name("DEVICE|FILE|none")
+                         ->excludes(sim);
+  app.add_option("--head-udp", head_udp,
+                 "head input from UDP datagrams on this port (vision.source udp, vision.udp.port)")
+      ->check(CLI::Range(1, 65535))
+      ->type_name("PORT")
+      ->excludes(sim)
+      ->excludes(camera_opt);
+
   if (const int code = eyecontact::apps::parse_command_line(app, argc, argv); code >= 0)
     return code;
 
@@ -84,6 +126,10 @@ int main(int argc, char** argv) {
   if (app.count("--seed")) o.seed = seed;
   if (!situation.empty()) o.situation = eyecontact::parse_situation(situation);
   o.log_levels = log_level;
+  if (app.count("--laser-port")) o.laser_port = laser_port;
+  if (app.count("--ptu-port")) o.ptu_port = ptu_port;
+  if (app.count("--camera")) o.camera = camera;
+  if (app.count("--head-udp")) o.head_udp_port = head_udp;
 
   try {
     return eyecontact::run_daemon(o);

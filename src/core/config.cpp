@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -112,21 +113,27 @@ std::string check_identifier(std::string_view s) {
   return {};
 }
 
-namespace {
-
-std::string check_log_levels(std::string_view s) { return logging::check_levels(s); }
-
-std::string check_port(std::string_view s) {
-  if (s == "none" || s.front() == '/') return {};
+std::string check_device_port(std::string_view s) {
+  if (s == "none" || (!s.empty() && s.front() == '/')) return {};
   if (s.rfind("tcp:", 0) == 0) {
     const auto colon = s.rfind(':');
-    if (colon > 4 && colon + 1 < s.size() &&
-        s.substr(colon + 1).find_first_not_of("0123456789") == std::string_view::npos)
-      return {};
-    return "allowed: tcp:HOST:PORT with a numeric port";
+    const std::string_view number = colon > 4 ? s.substr(colon + 1) : std::string_view{};
+    const bool digits = !number.empty() && number.size() <= 5 &&
+                        number.find_first_not_of("0123456789") == std::string_view::npos;
+    if (digits) {
+      const int port = std::stoi(std::string(number));
+      if (port >= 1 && port <= 65535) return {};
+    }
+    return "allowed: tcp:HOST:PORT with a numeric port 1-65535";
   }
   return "allowed: an absolute device path, none, or tcp:HOST:PORT";
 }
+
+namespace {
+
+std::string check_port(std::string_view s) { return check_device_port(s); }
+
+std::string check_log_levels(std::string_view s) { return logging::check_levels(s); }
 
 // An X display name: none, or [host]:display[.screen] (e.g. ":0", ":1.0", "proj:0").
 std::string check_display(std::string_view s) {
@@ -272,6 +279,8 @@ void describe(V& v, Config& c) {
              "dlib68 (fine, non-commercial model) or keypoints (BlazeFace only, coarse)");
     v.boolean("profile_fallback", vc.profile_fallback,
               "profile cascade around a lost face (coarse wide yaw)");
+    v.boolean("mirror_landmarks", vc.mirror_landmarks,
+              "dlib68: average the fit with the mirrored face's (less pose noise, +1 fit)");
     v.section("models", "model files (tools/fetch-models, tools/install-deps)", [&] {
       v.text("blazeface", vc.models.blazeface, "BlazeFace front 128x128 ONNX", check_not_empty);
       v.text("dlib68", vc.models.dlib68, "dlib 68-point shape predictor", check_not_empty);
@@ -691,7 +700,12 @@ Config load_config_file(const std::string& path) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_config(text.str(), path);
+  Config c = parse_config(text.str(), path);
+  // Relative model paths in a file are relative to that file first (resolve_model_path).
+  std::error_code ec;
+  const std::filesystem::path dir = std::filesystem::absolute(path, ec).parent_path();
+  if (!ec) c.vision.models.config_dir = dir.lexically_normal().string();
+  return c;
 }
 
 std::string emit_config(const Config& config) {

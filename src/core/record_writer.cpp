@@ -42,10 +42,15 @@ bool RecordWriter::submit(Record& record) {
   }
   record.line();  // close the line here, so the writer only copies bytes
   Slot slot{record};
-  if (!queue_.try_push(slot)) {
-    lost_queue_full_.fetch_add(1, std::memory_order_relaxed);
+  while (!queue_.try_push(slot)) {
+    if (!options_.wait_when_full || stopping_.load(std::memory_order_relaxed) ||
+        !thread_.joinable()) {
+      lost_queue_full_.fetch_add(1, std::memory_order_relaxed);
+      doorbell_.ring();
+      return false;
+    }
     doorbell_.ring();
-    return false;
+    std::this_thread::yield();
   }
   doorbell_.ring();
   return true;

@@ -27,6 +27,7 @@
 #include "eyecontact/runtime/signals.hpp"
 #include "eyecontact/runtime/systemd_notify.hpp"
 #include "eyecontact/runtime/tick_loop.hpp"
+#include "eyecontact/vision/camera_sources.hpp"
 
 namespace eyecontact {
 
@@ -56,8 +57,42 @@ Config effective_config(const DaemonOptions& o, std::string* source_name) {
     c.session.log_dir = first.substr(0, first.find(':'));
   }
   if (o.duration_s) c.session.duration_s = *o.duration_s;
+  if (o.capture) c.devices.capture = *o.capture;
   if (o.seed) c.sim.seed = *o.seed;
   if (o.situation) c.sim.situation = *o.situation;
+  // Device overrides. eyecontactd's command line has checked them already (exit 2); checked
+  // again here, as the config reader checks a file, for any other caller.
+  std::vector<ConfigIssue> issues;
+  auto check = [&](const char* flag, const char* key, const std::string& value, std::string why) {
+    if (!why.empty())
+      issues.push_back({"command line", 0, 0, key, fmt::format("{} '{}': {}", flag, value, why)});
+  };
+  if (o.laser_port) check("--laser-port", "devices.laser.port", *o.laser_port,
+                          check_device_port(*o.laser_port));
+  if (o.ptu_port) check("--ptu-port", "devices.ptu.port", *o.ptu_port,
+                        check_device_port(*o.ptu_port));
+  if (o.camera) check("--camera", "vision.camera.device", *o.camera,
+                      o.camera->empty() ? "must not be empty" : "");
+  if (o.head_udp_port)
+    check("--head-udp", "vision.udp.port", std::to_string(*o.head_udp_port),
+          *o.head_udp_port < 1 || *o.head_udp_port > 65535 ? "allowed: 1-65535" : "");
+  if (o.camera && o.head_udp_port)
+    check("--camera", "vision.source", *o.camera, "give --camera or --head-udp, not both");
+  if (!issues.empty()) throw ConfigError(std::move(issues));
+  if (o.laser_port) c.devices.laser.port = *o.laser_port;
+  if (o.ptu_port) c.devices.ptu.port = *o.ptu_port;
+  if (o.camera) {
+    if (*o.camera == "none") {
+      c.vision.source = HeadInput::kNone;
+    } else {
+      c.vision.source = HeadInput::kCamera;
+      c.vision.camera.device = *o.camera;
+    }
+  }
+  if (o.head_udp_port) {
+    c.vision.source = HeadInput::kUdp;
+    c.vision.udp.port = *o.head_udp_port;
+  }
   if (source_name) *source_name = source;
   return c;
 }
@@ -151,12 +186,27 @@ int run_daemon(const DaemonOptions& o) {
   auto log = logging::get("core");
   {
     std::ofstream copy(folder / "config.yaml");
-    copy << "# effective configuration of session " << session_id << "\n# from " << source
+    copy << "# effective configuration of session " << session_id << ", started "
+         << utc_stamp(wall_start, "%Y-%m-%dT%H:%M:%SZ") << "\n# from " << source
          << " with command-line overrides applied\n"
          << effective;
     if (!copy) {
       std::cerr << "eyecontactd: cannot write " << (folder / "config.yaml").string() << "\n";
       logging::shutdown();
+      return kExitCantCreate;
+    }
+  }
+
+  // Vision models (dlib's 68-point predictor, 100 MB, 0.6–0.9 s) load before the session clock
+  // starts; the Devices made in step 5 then find them in memory (≈40 ms instead of ≈1 s).
+  std::shared_ptr<const void> vision_models;
+  if (!o.sim) {
+    try {
+      vision_models = vision::preload_models(cfg);
+    } catch (const std::exception& e) {
+      log->critical("cannot set up the devices: {}", e.what());
+      logging::shutdown();
+      std::cerr << "eyecontactd: cannot set up the devices: " << e.what() << "\n";
       return kExitCantCreate;
     }
   }
@@ -172,7 +222,8 @@ int run_daemon(const DaemonOptions& o) {
     records = std::make_unique<RecordWriter>(
         RecordWriter::Options{(folder / "events.jsonl").string(),
                               static_cast<std::size_t>(cfg.record.queue_capacity),
-                              from_seconds(cfg.record.fsync_interval_s)},
+                              from_seconds(cfg.record.fsync_interval_s),
+                              std::chrono::milliseconds(200), /*wait_when_full=*/fast},
         session_clock, origin);
   } catch (const RecordError& e) {
     std::cerr << "eyecontactd: " << e.what() << "\n";
@@ -203,9 +254,12 @@ int run_daemon(const DaemonOptions& o) {
         .field("sim", info.sim);
     if (info.situation) r.field("situation", to_string(*info.situation));
     else r.null_field("situation");
-    r.field("fast", info.fast)
-        .field("wall_time_utc", utc_stamp(wall_start, "%Y-%m-%dT%H:%M:%SZ"))
-        .field("rate_hz", cfg.loop.rate_hz)
+    r.field("fast", info.fast);
+    // A fast session is a pure function of its config and seed: its record carries no wall time
+    // (byte-identical reruns); the date is in config.yaml's header and the operator log.
+    if (fast) r.null_field("wall_time_utc");
+    else r.field("wall_time_utc", utc_stamp(wall_start, "%Y-%m-%dT%H:%M:%SZ"));
+    r.field("rate_hz", cfg.loop.rate_hz)
         .field("duration_s", cfg.session.duration_s)
         .field("observe_s", cfg.session.observe_s)
         .field("config_source", source);
@@ -213,13 +267,14 @@ int run_daemon(const DaemonOptions& o) {
   }
 
   // 5. Threads.
-  // Devices run on the steady clock: serial lines and emulators live in real time. The fast
-  // lockstep simulation has no devices yet (the virtual participant and in-process device models
-  // come with the simulation issue): its loop ticks over empty inputs.
+  // Devices run on the steady clock: serial lines and emulators live in real time. In the fast
+  // lockstep simulation the same drivers talk to the device models in-process, on device clocks
+  // that follow the virtual session clock.
   std::unique_ptr<Devices> devices;
-  if (!fast) {
+  {
     try {
-      devices = std::make_unique<Devices>(cfg, o.sim, folder, steady);
+      devices = fast ? std::make_unique<Devices>(cfg, o.sim, folder, virtual_clock, true)
+                     : std::make_unique<Devices>(cfg, o.sim, folder, steady);
     } catch (const std::exception& e) {
       log->critical("cannot set up the devices: {}", e.what());
       records->stop();
@@ -271,14 +326,17 @@ int run_daemon(const DaemonOptions& o) {
   if (devices && devices->sim_world())
     devices->sim_world()->attach(pipeline.channels().robot, pipeline.channels().gaze,
                                  records.get(), origin);
+  devices->attach_gaze(pipeline.channels().gaze);  // the robot's FDM; no-op with --sim
   if (!fast) pipeline.start_threads();
   log->info("session {} ({}, {}{}), folder {}", session_id, to_string(info.condition),
             o.sim ? "simulation" : "robot", fast ? ", fast lockstep" : "", folder.string());
-  if (devices) log->info("devices: {}", devices->describe());
-  else log->info("fast lockstep: no devices are wired yet; the loop ticks over empty inputs");
+  log->info("devices: {}", devices->describe());
 
   // 6. Real time for the loop thread (after the workers are started: they must not inherit it).
-  const RealtimeResult rt = request_realtime(cfg.loop.realtime_priority, cfg.loop.lock_memory);
+  // Not in fast lockstep: it runs as fast as it can, often several at once (the study runner).
+  const RealtimeResult rt = fast ? RealtimeResult{}
+                                 : request_realtime(cfg.loop.realtime_priority,
+                                                    cfg.loop.lock_memory);
   if (rt.fifo_requested && !rt.fifo_granted)
     logging::get("loop")->warn("SCHED_FIFO {} refused: {}; running with normal scheduling",
                                cfg.loop.realtime_priority, rt.fifo_error);
@@ -309,7 +367,12 @@ int run_daemon(const DaemonOptions& o) {
   const Nanos end = session_clock.now();
 
   // 8. Orderly shutdown: the head goes home, threads stop, then the closing record, the writer.
-  if (devices && pipeline.threaded()) {
+  if (fast) {
+    // Lockstep: the PTU stage sends the home command on one more step at the end time.
+    PtuCommand home;
+    home.kind = PtuCommand::Kind::kHome;
+    if (pipeline.channels().ptu_commands.try_push(home)) pipeline.step_all(end);
+  } else if (pipeline.threaded()) {
     PtuCommand home;
     home.kind = PtuCommand::Kind::kHome;
     if (pipeline.channels().ptu_commands.try_push(home)) {

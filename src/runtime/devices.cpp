@@ -12,6 +12,7 @@
 #include "eyecontact/devices/scip/urg_model.hpp"
 #include "eyecontact/runtime/sim_world.hpp"
 #include "eyecontact/vision/camera_sources.hpp"
+#include "eyecontact/vision/forehead_gaze_source.hpp"
 #include "eyecontact/vision/udp_head_source.hpp"
 #include "eyecontact/tracking/ellipse_body_tracker.hpp"
 
@@ -142,10 +143,23 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
       case HeadInput::kNone:
         break;
     }
+    // FDM: the forehead camera on its own thread (started by attach_gaze). A missing model, a
+    // camera that cannot be opened or the person camera's device throws: refuse to start.
+    if (c.vision.fdm.device != "none")
+      gaze_ = std::make_unique<vision::ForeheadGazeSource>(c, clock);
   }
 }
 
+void Devices::attach_gaze(LatestBox<GazeObservation>& gaze) {
+  if (gaze_) gaze_->start(gaze);
+}
+
+void Devices::detach_gaze() {
+  if (gaze_) gaze_->stop();
+}
+
 Devices::~Devices() {
+  detach_gaze();  // before anything it might publish to goes away
   // Drivers first (QT to the laser, link closed), then the emulators they talk to.
   laser_.reset();
   ptu_.reset();
@@ -165,12 +179,15 @@ Components Devices::components() const {
 }
 
 std::string Devices::describe() const {
-  return fmt::format("laser {}{}, PTU {}{}, body tracker on{}", laser_ ? laser_port_ : "none",
+  return fmt::format("laser {}{}, PTU {}{}, body tracker on{}{}", laser_ ? laser_port_ : "none",
                      laser_emulator_ ? " (emulated URG-04LX)" : "", ptu_ ? ptu_port_ : "none",
                      ptu_emulator_ ? " (emulated PTU-D46)" : "",
                      sim_world_ ? ", virtual participant (head tracker, FDM) on"
                      : head_    ? ", head pose from " + head_kind_
-                                : std::string(", no head input"));
+                                : std::string(", no head input"),
+                     sim_world_ ? std::string()
+                     : gaze_    ? ", FDM on forehead camera " + gaze_->device()
+                                : std::string(", no FDM"));
 }
 
 }  // namespace eyecontact

@@ -1,8 +1,11 @@
 #include "eyecontact/runtime/sim_world.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "eyecontact/core/record.hpp"
+#include "eyecontact/vision/head_tracker.hpp"
 
 namespace eyecontact {
 
@@ -11,6 +14,7 @@ SimWorld::SimWorld(const Config& config, SharedScene& scene, Clock& clock)
       participant_(room_, sim::ParticipantParams::from_config(config)),
       head_sensor_(room_, sim::HeadSensorParams::from_config(config)),
       fdm_(room_, sim::FdmModelParams::from_config(config)),
+      head_input_(vision::camera_pose_in_room(config)),
       scene_params_(sim::LaserSceneParams::from_config(config)),
       scene_(scene),
       clock_(clock),
@@ -60,7 +64,24 @@ bool SimWorld::read(HeadObservation& out, std::chrono::milliseconds timeout) {
     Record r = sim::make_truth_record(to_seconds(stamp - origin_), truth);
     records_->submit(r);
   }
-  out = head_sensor_.observe(truth, stamp, dt_s);
+  const HeadObservation seen = head_sensor_.observe(truth, stamp, dt_s);
+  vision::HeadDatagram d;
+  d.seq = head_seq_++;
+  d.frame = vision::HeadFrameId::kRoom;
+  d.visible = seen.visible;
+  d.x_m = seen.x_m;
+  d.y_m = seen.y_m;
+  d.z_m = seen.z_m;
+  d.yaw_rad = seen.yaw_rad;
+  d.pitch_rad = seen.pitch_rad;
+  d.roll_rad = seen.roll_rad;
+  d.confidence = seen.confidence;
+  const std::string bytes = vision::encode_head_datagram(d);
+  if (!head_input_.on_datagram(std::span<const char>(bytes.data(), bytes.size()), stamp, out)) {
+    // The encoder and the parser disagree: a bug, never a simulated fault. Say so loudly.
+    throw std::logic_error(std::string("simulated head datagram rejected: ") +
+                           std::string(vision::to_string(head_input_.last_error())));
+  }
   return true;
 }
 

@@ -23,6 +23,7 @@ eyecontact_module(vision
     ${CMAKE_CURRENT_SOURCE_DIR}/frontal_face.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/camera_capture.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/camera_sources.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/forehead_gaze_source.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/udp_head_source.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/head_truth.cpp
   DEPENDS eyecontact::core eyecontact::vision_codec
@@ -31,6 +32,10 @@ eyecontact_module(vision
 # dlib-1.pc lists BLAS, LAPACK, libjpeg, libpng as file paths (LDFLAGS_OTHER); as link items
 # they land after the objects that need them.
 target_link_libraries(eyecontact_vision PRIVATE ${DLIB_LINK_LIBRARIES} ${DLIB_LDFLAGS_OTHER})
-# Relative model paths are also looked up in the source tree (tools/fetch-models puts them there).
+# Relative model paths are also looked up in the installed data folder (<prefix>/share/eyecontact,
+# found relative to the running executable, so the DEB's /usr and a /usr/local install both work,
+# and the configured prefix's) and in the source tree (tools/fetch-models puts them there).
+include(GNUInstallDirs)
+file(RELATIVE_PATH _ec_datadir_from_bindir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR})
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/face_detector.cpp PROPERTIES
-  COMPILE_DEFINITIONS "EYECONTACT_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+  COMPILE_DEFINITIONS "EYECONTACT_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";EYECONTACT_DATADIR_FROM_BINDIR=\"${_ec_datadir_from_bindir}\";EYECONTACT_INSTALL_DATADIR=\"${CMAKE_INSTALL_FULL_DATADIR}\"")

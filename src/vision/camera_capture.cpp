@@ -60,8 +60,16 @@ bool CameraCapture::open() {
   }
   ever_opened_ = true;
   stats_.connected = true;
-  file_start_ = clock_.now();
+  paced_ = false;
   return true;
+}
+
+bool CameraCapture::connect() {
+  if (stats_.connected) return true;
+  if (finished_) return false;
+  if (open()) return true;
+  next_open_ = clock_.now() + from_seconds(options_.reconnect_interval_s);
+  return false;
 }
 
 bool CameraCapture::read(CapturedFrame& out, std::chrono::milliseconds timeout) {
@@ -82,6 +90,10 @@ bool CameraCapture::read(CapturedFrame& out, std::chrono::milliseconds timeout) 
     }
   }
   if (kind_ != CaptureKind::kDevice) {
+    if (!paced_) {
+      file_start_ = clock_.now();
+      paced_ = true;
+    }
     // Pace playback: frame n is due at start + n / fps.
     const Nanos due = file_start_ + from_seconds(static_cast<double>(stats_.frames) / options_.fps);
     if (due > deadline) {

@@ -1,5 +1,8 @@
 #include "eyecontact/vision/camera_sources.hpp"
 
+#include "eyecontact/vision/face_detector.hpp"
+#include "eyecontact/vision/landmarks.hpp"
+
 namespace eyecontact::vision {
 
 namespace {
@@ -49,10 +52,21 @@ ForeheadFdm::ForeheadFdm(const Config& config, Clock& clock)
 
 bool ForeheadFdm::read(FdmObservation& out, std::chrono::milliseconds timeout) {
   if (!capture_.read(frame_, timeout)) return false;
+  if (capture_.stats().reconnects != last_reconnects_) {
+    last_reconnects_ = capture_.stats().reconnects;
+    detector_.reset();
+  }
   const CameraIntrinsics k =
       camera_intrinsics(camera_config_, frame_.image.cols, frame_.image.rows);
   out = detector_.update(frame_.image, frame_.stamp, k);
   return true;
+}
+
+std::shared_ptr<const void> preload_models(const Config& c) {
+  const bool cameras = c.vision.source == HeadInput::kCamera || c.vision.fdm.device != "none";
+  if (!cameras || c.vision.landmarks != LandmarkKind::kDlib68) return nullptr;
+  return preload_dlib68(
+      resolve_model_path(c.vision.models.dlib68, "vision.models.dlib68", c.vision.models.config_dir));
 }
 
 }  // namespace eyecontact::vision

@@ -14,6 +14,7 @@ AnalyzerOptions AnalyzerOptions::head(const VisionConfig& v) {
   o.detector = v.detector;
   o.landmarks = v.landmarks;
   o.profile_fallback = v.profile_fallback;
+  o.mirror_average = v.mirror_landmarks;
   o.models = v.models;
   o.score_threshold = static_cast<float>(v.score_threshold);
   o.min_face_px = v.min_face_px;
@@ -72,10 +73,14 @@ void largest_first(std::vector<FaceResult>& faces) {
 }  // namespace
 
 FaceAnalyzer::FaceAnalyzer(const AnalyzerOptions& options) : options_(options) {
+  // Relative model paths: the config file's folder first (resolve_model_path).
+  const auto resolve = [&](const std::string& path, std::string_view key) {
+    return resolve_model_path(path, key, options.models.config_dir);
+  };
   switch (options.detector) {
     case FaceDetectorKind::kBlazeFace: {
       BlazeFaceOptions b;
-      b.model_path = options.models.blazeface;
+      b.model_path = resolve(options.models.blazeface, "vision.models.blazeface");
       b.score_threshold = options.score_threshold;
       b.min_face_px = static_cast<float>(options.min_face_px) * 0.5f;
       detector_ = std::make_unique<BlazeFaceDetector>(b);
@@ -85,18 +90,19 @@ FaceAnalyzer::FaceAnalyzer(const AnalyzerOptions& options) : options_(options) {
     case FaceDetectorKind::kLbp: {
       CascadeOptions c;
       const bool haar = options.detector == FaceDetectorKind::kHaar;
-      c.model_path = haar ? options.models.haar : options.models.lbp;
       c.name = haar ? "haar" : "lbp";
+      c.model_path = resolve(haar ? options.models.haar : options.models.lbp, "vision.models." + c.name);
       c.min_face_px = options.min_face_px;
       detector_ = std::make_unique<CascadeFaceDetector>(c);
       break;
     }
   }
   if (options.landmarks == LandmarkKind::kDlib68)
-    landmarker_ = std::make_unique<Dlib68Landmarker>(options.models.dlib68);
+    landmarker_ = std::make_unique<Dlib68Landmarker>(
+        resolve(options.models.dlib68, "vision.models.dlib68"), options.mirror_average);
   if (options.profile_fallback) {
     CascadeOptions c;
-    c.model_path = options.models.profile;
+    c.model_path = resolve(options.models.profile, "vision.models.profile");
     c.name = "profile";
     c.min_face_px = options.min_face_px;
     c.min_neighbors = 4;

@@ -22,6 +22,7 @@ FdmObservation FrontalFaceDetector::update(const cv::Mat& frame, Nanos stamp,
       best = off;
       o.sight_yaw_rad = f.pose.sight_yaw_rad;
       o.sight_pitch_rad = f.pose.sight_pitch_rad;
+      o.confidence = f.confidence;
     }
   }
   const bool before = debouncer_.state();

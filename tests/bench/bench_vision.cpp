@@ -3,15 +3,19 @@
 // person at 1 m with a 60° lens), on one core (cv::setNumThreads(1)). Run from the source tree
 // (the BlazeFace model path is relative): build/.../bench_vision
 //   Tracking   — the steady state: BlazeFace on a region around the last face
+//   TrackingOneFit — the same without mirror-averaged landmarks (vision.mirror_landmarks: false)
 //   Searching  — the first frame / after a loss: the whole frame
 //   SearchingEmpty — no face anywhere: whole frame plus the 6 tiles, then the profile cascade is
 //                    not run (nothing was tracked)
+//   FdmFace / FdmEmpty — the forehead camera's FDM (FrontalFaceDetector: no tracking, every frame
+//                    is searched) on the same frame with and without the face
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "eyecontact/vision/frontal_face.hpp"
 #include "eyecontact/vision/head_tracker.hpp"
 #include "eyecontact/vision/landmarks.hpp"
 
@@ -54,6 +58,25 @@ void BM_HeadTracking(benchmark::State& state) {
 }
 BENCHMARK(BM_HeadTracking)->Unit(benchmark::kMillisecond);
 
+// The same with vision.mirror_landmarks: false (one dlib fit a frame instead of two).
+void BM_HeadTrackingOneFit(benchmark::State& state) {
+  static HeadTracker t([] {
+    cv::setNumThreads(1);
+    HeadTrackerOptions o;
+    o.analyzer.mirror_average = false;
+    return o;
+  }());
+  const cv::Mat frame = camera_frame();
+  std::int64_t ns = 0;
+  t.update(frame, Nanos{ns}, kK);
+  for (auto _ : state) {
+    HeadFrame f = t.update(frame, Nanos{ns += 33'333'333}, kK);
+    benchmark::DoNotOptimize(f);
+  }
+  if (!t.tracking()) state.SkipWithError("no face tracked");
+}
+BENCHMARK(BM_HeadTrackingOneFit)->Unit(benchmark::kMillisecond);
+
 void BM_HeadSearching(benchmark::State& state) {
   const cv::Mat frame = camera_frame();
   HeadTracker& t = tracker();
@@ -77,5 +100,38 @@ void BM_HeadSearchingEmpty(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_HeadSearchingEmpty)->Unit(benchmark::kMillisecond);
+
+FrontalFaceDetector& fdm() {
+  static FrontalFaceDetector f([] {
+    cv::setNumThreads(1);
+    return VisionConfig{};
+  }());
+  return f;
+}
+
+void BM_FdmFace(benchmark::State& state) {
+  const cv::Mat frame = camera_frame();
+  FrontalFaceDetector& f = fdm();
+  std::int64_t ns = 0;
+  bool frontal = false;
+  for (auto _ : state) {
+    const FdmObservation o = f.update(frame, Nanos{ns += 33'333'333}, kK);
+    frontal = o.frontal_raw;
+    benchmark::DoNotOptimize(o);
+  }
+  if (!frontal) state.SkipWithError("the face is not frontal");
+}
+BENCHMARK(BM_FdmFace)->Unit(benchmark::kMillisecond);
+
+void BM_FdmEmpty(benchmark::State& state) {
+  const cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(60, 60, 60));
+  FrontalFaceDetector& f = fdm();
+  std::int64_t ns = 0;
+  for (auto _ : state) {
+    const FdmObservation o = f.update(frame, Nanos{ns += 33'333'333}, kK);
+    benchmark::DoNotOptimize(o);
+  }
+}
+BENCHMARK(BM_FdmEmpty)->Unit(benchmark::kMillisecond);
 
 }  // namespace

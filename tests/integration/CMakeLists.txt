@@ -12,6 +12,18 @@ if(EYECONTACT_SANITIZE)
 endif()
 add_dependencies(test_daemon eyecontactd)
 
+# Operations (issue 9): device flags, crash safety (SIGKILL / SIGTERM mid-session).
+eyecontact_test(test_ops
+  SOURCES test_ops.cpp
+  DEPENDS eyecontact::runtime nlohmann_json::nlohmann_json yaml-cpp
+  LABELS threaded integration
+  TIMEOUT 300)
+target_compile_definitions(test_ops PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")
+if(EYECONTACT_SANITIZE)
+  target_compile_definitions(test_ops PRIVATE EYECONTACT_SLOW_BUILD=1)
+endif()
+add_dependencies(test_ops eyecontactd)
+
 # The systemd unit, checked by systemd's own tools (skipped where systemd-analyze is missing).
 find_program(SYSTEMD_ANALYZE systemd-analyze)
 if(SYSTEMD_ANALYZE)
@@ -52,3 +64,21 @@ add_test(NAME eyecontact_head_missing_model
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(eyecontact_head_missing_model PROPERTIES LABELS integration
   PASS_REGULAR_EXPRESSION "vision.models.blazeface: model file 'models/not-fetched/blazeface.onnx' not found.*tools/fetch-models")
+
+# An installed tree (bin/, etc/eyecontact, share/eyecontact/models) finds the model that its
+# config names by a relative path, from another working directory (issue 5).
+add_test(NAME eyecontact_installed_models
+         COMMAND ${CMAKE_COMMAND} -DEYECONTACT=$<TARGET_FILE:eyecontact>
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/installed-models
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_models.cmake)
+set_tests_properties(eyecontact_installed_models PROPERTIES LABELS integration)
+
+# The simulated lab (issue 7) and the study runner (issue 8) through the real binaries.
+eyecontact_test(test_sim_session
+  SOURCES test_sim_session.cpp
+  DEPENDS eyecontact::behaviour nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 900)
+target_compile_definitions(test_sim_session PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>"
+                                            EYECONTACT_PATH="$<TARGET_FILE:eyecontact>")
+add_dependencies(test_sim_session eyecontactd eyecontact)

@@ -666,5 +666,148 @@ class Questionnaire(unittest.TestCase):
         self.assertEqual(r.returncode, 2)
 
 
+# ------------------------------------------------------------------------------------------------
+# --compare-paper
+
+
+class ComparePaper(unittest.TestCase):
+    """The study above beside the paper's published values. Expected differences, from STUDY:
+       Table 2 M1 CFOV: ours 0.5 (SD √0.5, n 2) vs 0.92 -> Δ −0.42, SE √0.5/√2 = 0.5, −0.84 SE;
+                M1 OFOV: ours 0 (SD 0) vs 0.08 -> Δ −0.08, no SE.
+       Figure 10 M1: 1/4 vs 48 %; participant ratios [1, 0, 0, 0], SD 0.5, SE 0.25 ->
+                Δ −0.23 = −0.92 SE. M3: 3/4 vs 94 % (mean of M3's Table 2 row: (1 + 3·0.92)/4).
+       Table 3 M4: 2.2, 2.5, 2.8 (mean 2.5, SD 0.3) vs 2.51 -> Δ −0.01, SE 0.3/√3."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="review-cmp-")
+        make_study(cls.tmp)
+        cls.study = os.path.join(cls.tmp, "study")
+        cls.plain_out = os.path.join(cls.tmp, "plain")
+        cls.cmp_out = os.path.join(cls.tmp, "cmp")
+        cls.plain = run_tool(cls.study, "--out", cls.plain_out, "--format", "json")
+        cls.cmp = run_tool(cls.study, "--compare-paper", "--out", cls.cmp_out, "--format",
+                           "json")
+        cls.md = run_tool(cls.study, "--compare-paper")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def setUp(self):
+        for r in (self.plain, self.cmp, self.md):
+            self.assertEqual(r.returncode, 0, r.stderr)
+
+    def test_published_constants(self):
+        self.assertEqual(review.PAPER_TABLE2["M1"]["CFOV"], (0.92, 0.29))
+        self.assertEqual(review.PAPER_TABLE2["M3"]["OFOV"], (0.92, 0.39))  # as printed
+        self.assertEqual(review.PAPER_OVERALL["M1"][0], 0.48)
+        self.assertEqual(review.PAPER_OVERALL["M2"][0], 0.73)
+        self.assertEqual(review.PAPER_OVERALL["M4"][0], 0.93)
+        self.assertEqual(review.PAPER_OVERALL["M3"], (0.94, "from Table 2"))
+        self.assertEqual(review.PAPER_TABLE3, {"M3": {"mean": 1.1, "var": 0.01},
+                                               "M4": {"mean": 2.51, "var": 0.13}})
+
+    def test_difference_in_se(self):
+        c = review.difference_in_se(0.5, math.sqrt(0.5), 2, 0.92)
+        self.assertAlmostEqual(c["difference"], -0.42, places=12)
+        self.assertAlmostEqual(c["se"], 0.5, places=12)
+        self.assertAlmostEqual(c["difference_se"], -0.84, places=12)
+        c = review.difference_in_se(1.0, 0.0, 12, 1.0)        # both all-success: 0 SE
+        self.assertEqual(c["difference_se"], 0.0)
+        c = review.difference_in_se(1.0, 0.0, 12, 0.92)       # no SE to measure it in
+        self.assertIsNone(c["difference_se"])
+        self.assertAlmostEqual(c["difference"], 0.08, places=12)
+        c = review.difference_in_se(1.0, None, 1, 0.92)
+        self.assertIsNone(c["se"])
+        self.assertIsNone(review.difference_in_se(None, None, 0, 0.92)["difference"])
+
+    def test_markdown_shows_ours_slash_paper(self):
+        md = self.md.stdout
+        self.assertIn("## Table 2 — success ratio, mean (SD) over participants: this study / "
+                      "paper", md)
+        self.assertIn("| M1 | ours / paper | 0.50 (0.71) / 0.92 (0.29) | — / 0.84 (0.39) | "
+                      "— / 0.08 (0.29) | 0.00 (0.00) / 0.08 (0.29) |", md)
+        self.assertIn("|  | Δ (SE), n | -0.42 (-0.84 SE), n=2 | —, n=0 | —, n=0 | "
+                      "-0.08 (SD 0, no SE), n=2 |", md)
+        self.assertIn("| M1 | 25 % / 48 % | -0.23 (-0.92 SE) | 1 / 4 | 4 |", md)
+        self.assertIn("| M3 | 75 % / 94 % (from Table 2) | -0.19 (-0.76 SE) | 3 / 4 | 4 |", md)
+        self.assertIn("| M4 | 100 % / 93 % | +0.07 (SD 0, no SE) | 4 / 4 | 4 |", md)
+        self.assertIn("| Mean (ours / paper) | 2.00 / — | 2.50 / — | 1.10 / 1.10 | 2.50 / 2.51 "
+                      "| F(1,4) = 58.80 (p 0.0016), η² = 0.94 / F(1,95) = 445.9 (p <0.0001), "
+                      "η² = 0.8 |", md)
+        self.assertIn("| Var (ours / paper) | — / — | 0.25 / — | 0.01 / 0.01 | 0.09 / 0.13 |", md)
+        self.assertIn("-0.01 (-0.06 SE)", md)  # M4: −0.01 / (0.3/√3) = −0.058
+        self.assertIn("mean of its Table 2 row", md)
+        with open(os.path.join(self.cmp_out, "report.md")) as f:
+            self.assertEqual(f.read(), md)
+        plain = run_tool(self.study)
+        self.assertNotIn("/ paper", plain.stdout)
+        self.assertNotIn("0.92 (0.29)", plain.stdout)
+
+    def test_json_paper_object(self):
+        j = json.loads(self.cmp.stdout)
+        self.assertNotIn("paper", json.loads(self.plain.stdout))
+        p = j["paper"]
+        for key in ("source", "table2", "overall", "table3", "gaze_anova_M3_M4", "notes"):
+            self.assertIn(key, p)
+        self.assertEqual(list(p["table2"]), ["M1", "M2", "M3", "M4"])
+        c = p["table2"]["M1"]["CFOV"]
+        self.assertEqual((c["mean"], c["sd"], c["n"]), (0.92, 0.29, 12))
+        self.assertAlmostEqual(c["difference"], -0.42, places=9)
+        self.assertAlmostEqual(c["difference_se"], -0.84, places=9)
+        c = p["table2"]["M1"]["OFOV"]
+        self.assertEqual(c["se"], 0.0)
+        self.assertIsNone(c["difference_se"])
+        self.assertIsNone(p["table2"]["M1"]["NPFOV"]["difference"])  # no data of ours
+        for m in p["table2"]:
+            for s, cell in p["table2"][m].items():
+                self.assertIn("difference_se", cell)
+        o = p["overall"]
+        self.assertEqual((o["M3"]["ratio"], o["M3"]["source"]), (0.94, "from Table 2"))
+        self.assertEqual(o["M1"]["ratio"], 0.48)
+        self.assertAlmostEqual(o["M1"]["difference_se"], -0.92, places=9)
+        t = p["table3"]["M4"]
+        self.assertEqual((t["mean"], t["var"]), (2.51, 0.13))
+        self.assertAlmostEqual(t["difference_se"], -0.01 / (0.3 / math.sqrt(3)), places=9)
+        self.assertAlmostEqual(t["var_difference"], 0.09 - 0.13, places=9)
+        self.assertEqual(p["gaze_anova_M3_M4"]["F"], 445.9)
+        # Everything else is the same report.
+        plain = json.loads(self.plain.stdout)
+        j.pop("paper")
+        self.assertEqual(j, plain)
+
+    def test_pngs_written_and_differ_from_the_plain_ones(self):
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.image as mpimg
+        for name, size in (("figure9.png", (450, 900)), ("figure10.png", (400, 600))):
+            path = os.path.join(self.cmp_out, name)
+            with open(path, "rb") as f:
+                data = f.read()
+            self.assertEqual(data[:8], b"\x89PNG\r\n\x1a\n")
+            with open(os.path.join(self.plain_out, name), "rb") as f:
+                self.assertNotEqual(data, f.read(), name)
+            img = mpimg.imread(path)
+            self.assertEqual(img.shape[:2], size)
+            self.assertGreater(float(img[..., :3].std()), 0.01)
+
+    def test_methods_missing_on_our_side(self):
+        # One M2 session only: the paper's M1, M3, M4 still show, ours "—".
+        root = os.path.join(self.tmp, "one")
+        write_session(root, "s", {"condition": "M2", "participant": "P1", "session": "s",
+                                  "seed": 1, "sim": True, "situation": "FPFOV"},
+                      [episode("success", "M2", "FPFOV", gaze=2.0)])
+        out = os.path.join(self.tmp, "one-out")
+        r = run_tool(root, "--compare-paper", "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("| M1 | ours / paper | — / 0.92 (0.29) |", r.stdout)
+        self.assertIn("| M3 | — / 94 % (from Table 2) | — | — | 0 |", r.stdout)
+        self.assertIn("1.00 (—) / 0.84 (0.39)", r.stdout)
+        self.assertIn("+0.16 (n < 2, no SE), n=1", r.stdout)
+        for name in ("figure9.png", "figure10.png"):
+            self.assertTrue(os.path.isfile(os.path.join(out, name)))
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -117,6 +117,10 @@ struct VisionModelsConfig {
   std::string haar = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml";
   std::string lbp = "/usr/share/opencv4/lbpcascades/lbpcascade_frontalface_improved.xml";
   std::string profile = "/usr/share/opencv4/haarcascades/haarcascade_profileface.xml";
+  // Not a key: the folder of the config file these paths came from (set by load_config_file;
+  // empty for embedded configs). Relative model paths are looked up there first
+  // (vision::resolve_model_path).
+  std::string config_dir;
 };
 struct VisionUdpConfig {
   std::string bind = "127.0.0.1";  // loopback: only local trackers may send
@@ -137,6 +141,7 @@ struct VisionConfig {
   FaceDetectorKind detector = FaceDetectorKind::kBlazeFace;
   LandmarkKind landmarks = LandmarkKind::kDlib68;
   bool profile_fallback = true;                  // profile cascade when the face is lost
+  bool mirror_landmarks = true;                  // dlib68: average with the mirrored face's fit
   VisionModelsConfig models;
   double score_threshold = 0.75;                 // BlazeFace (MediaPipe's default)
   int min_face_px = 40;
@@ -313,6 +318,9 @@ Config load_config_file(const std::string& path);
 // Why `s` cannot be an id (participant, session) that becomes part of a folder name, or empty
 // when it can: 1–64 letters, digits, '_', '-', '.'.
 std::string check_identifier(std::string_view s);
+// Why `s` cannot be a device port (devices.*.port, eyecontactd --laser-port/--ptu-port), or
+// empty when it can: an absolute device path, none, or tcp:HOST:PORT with PORT in 1–65535.
+std::string check_device_port(std::string_view s);
 
 // The effective configuration as YAML, with every key (what a session folder keeps).
 std::string emit_config(const Config& config);

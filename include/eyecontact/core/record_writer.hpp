@@ -36,6 +36,10 @@ class RecordWriter final : public RecordSink {
     std::size_t queue_capacity = 4096;
     Nanos fsync_interval = std::chrono::seconds(1);
     Nanos retry_interval = std::chrono::milliseconds(200);
+    // Fast simulation: a full queue makes submit() wait for the writer instead of losing the
+    // record — there is no real-time promise to keep, and the record must be complete and
+    // reproducible. Off (never block) for the real-time daemon.
+    bool wait_when_full = false;
   };
   struct Stats {
     std::uint64_t submitted = 0;
@@ -56,8 +60,8 @@ class RecordWriter final : public RecordSink {
   RecordWriter& operator=(const RecordWriter&) = delete;
 
   void start();
-  // Any thread; lock-free, never blocks, never allocates. False when the record was lost
-  // (counted). The record is copied.
+  // Any thread; lock-free, never blocks (unless wait_when_full), never allocates. False when the
+  // record was lost (counted). The record is copied.
   bool submit(Record& record) override;
   // Writes what is queued (up to `drain_for` of retrying a failing disk), syncs and closes.
   void stop(Nanos drain_for = std::chrono::milliseconds(500));

@@ -34,6 +34,13 @@ struct DaemonOptions {
   std::optional<std::uint64_t> seed;
   std::optional<Situation> situation;
   std::string log_levels;  // --log-level
+  std::optional<bool> capture;  // devices.capture (the study runner turns the captures off)
+  // Device overrides for one run (not with --sim, whose devices are emulated):
+  std::optional<std::string> laser_port;  // --laser-port: devices.laser.port (a path or none)
+  std::optional<std::string> ptu_port;    // --ptu-port: devices.ptu.port (a path or none)
+  std::optional<std::string> camera;      // --camera: vision.camera.device, vision.source camera;
+                                          //   "none": vision.source none (no head input)
+  std::optional<int> head_udp_port;       // --head-udp: vision.source udp on vision.udp.port
 };
 
 // Loads the config named by the options (or the embedded one) and applies the flag overrides.

@@ -3,6 +3,8 @@
 // their emulators on pseudo-terminals in the session folder (laser.pty, ptu.pty), so that the
 // daemon talks real SCIP 2.0 and PTU-D46 bytes in simulation too. Also the body tracker (BTM)
 // the particle-filter thread runs. Owns everything; the pipeline borrows raw pointers.
+// On the robot also the FDM (vision.fdm.device): the forehead camera on its own thread, which
+// publishes into the pipeline's gaze box once attach_gaze() is called.
 
 #include <filesystem>
 #include <memory>
@@ -29,6 +31,9 @@ class PtuModel;
 class EllipseBodyTracker;
 class SharedScene;
 class SimWorld;
+namespace vision {
+class ForeheadGazeSource;
+}
 
 class Devices {
  public:
@@ -47,12 +52,21 @@ class Devices {
   SimWorld* sim_world() const { return sim_world_.get(); }
   // One line for the operator log: what is wired to what.
   std::string describe() const;
+  // The FDM (robot, vision.fdm.device not none): starts its thread, publishing GazeObservations
+  // into `gaze` (Channels::gaze; it must outlive detach_gaze() or ~Devices). No-op without an FDM
+  // (with --sim the simulated world publishes there instead) and on a second call.
+  void attach_gaze(LatestBox<GazeObservation>& gaze);
+  // Stops the FDM thread; idempotent. ~Devices calls it first.
+  void detach_gaze();
+  // The FDM, null when there is none (for stats).
+  const vision::ForeheadGazeSource* gaze_source() const { return gaze_.get(); }
 
  private:
   std::unique_ptr<DeviceClock> laser_clock_, ptu_clock_;  // lockstep only
   std::unique_ptr<SharedScene> scene_;
   std::unique_ptr<SimWorld> sim_world_;
   std::unique_ptr<HeadSource> head_;  // the robot's HDTM (vision.source)
+  std::unique_ptr<vision::ForeheadGazeSource> gaze_;  // the robot's FDM (vision.fdm.device)
   std::string head_kind_;
   std::unique_ptr<scip::UrgEmulator> laser_emulator_;
   std::unique_ptr<ptu::PtuEmulator> ptu_emulator_;

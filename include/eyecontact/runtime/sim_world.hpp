@@ -4,7 +4,8 @@
 // Each frame it reads what the robot does (Channels::robot: the running actions and the measured
 // pan, published by the loop), steps the participant, moves their body in the URG emulator's
 // scene (so the laser driver parses real SCIP frames of them), returns the head tracker's view of
-// their head (≈ 3° error, lost beyond ±90°) and publishes the FDM's verdict (Channels::gaze).
+// their head (≈ 3° error, lost beyond ±90°; encoded as an ECHEAD datagram and parsed by the UDP
+// input's receiver, the path of an external tracker) and publishes the FDM's verdict (Channels::gaze).
 // `truth` records (10 Hz) keep the participant's real pose and gaze for later comparison.
 
 #include <array>
@@ -19,6 +20,7 @@
 #include "eyecontact/sim/participant.hpp"
 #include "eyecontact/sim/room.hpp"
 #include "eyecontact/sim/sensors.hpp"
+#include "eyecontact/vision/head_datagram.hpp"
 #include "eyecontact/vision/head_source.hpp"
 
 namespace eyecontact {
@@ -59,6 +61,11 @@ class SimWorld final : public HeadSource {
   sim::VirtualParticipant participant_;
   sim::HeadSensor head_sensor_;
   sim::FdmModel fdm_;
+  // The head tracker's view reaches the daemon as an external tracker's does: as ECHEAD
+  // datagrams through the receiver UdpHeadSource uses (in-process, so fast mode stays
+  // deterministic).
+  vision::HeadDatagramReceiver head_input_;
+  std::uint32_t head_seq_ = 0;
   sim::LaserSceneParams scene_params_;
   SharedScene& scene_;
   Clock& clock_;

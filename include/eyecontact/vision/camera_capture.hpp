@@ -56,6 +56,10 @@ class CameraCapture {
   // The next frame, or false when none came within `timeout` (device missing or reconnecting, or
   // a file that has ended: see finished()).
   bool read(CapturedFrame& out, std::chrono::milliseconds timeout);
+  // Opens the device now (read() does so lazily), for a start-up check; true when it is open.
+  // A failure is counted in open_failures and the next read() retries after the interval.
+  // Playback of a file or sequence is paced from the first read(), not from here.
+  bool connect();
   bool finished() const { return finished_; }
   const CaptureStats& stats() const { return stats_; }
   CaptureKind kind() const { return kind_; }
@@ -73,6 +77,7 @@ class CameraCapture {
   Nanos next_open_{0};
   Nanos last_stamp_{-1};
   Nanos file_start_{0};
+  bool paced_ = false;  // file_start_ set by the first read() after opening
   double period_ema_s_ = 0.0;
 };
 

@@ -8,6 +8,7 @@
 // throw afterwards; a camera that vanishes is reopened (CameraCapture).
 
 #include <chrono>
+#include <memory>
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
@@ -41,14 +42,29 @@ class CameraHeadSource final : public HeadSource {
 class ForeheadFdm {
  public:
   ForeheadFdm(const Config& config, Clock& clock);
+  // One frame: waits up to `timeout` for it and runs the detector. False when no frame came.
+  // After a reconnect the debounced verdict starts again from "not looking".
   bool read(FdmObservation& out, std::chrono::milliseconds timeout);
+  // Opens the camera now (CameraCapture::connect), for a start-up check.
+  bool connect() { return capture_.connect(); }
   const CaptureStats& capture_stats() const { return capture_.stats(); }
+  bool finished() const { return capture_.finished(); }
+  const std::string& device() const { return camera_config_.device; }
 
  private:
   VisionCameraConfig camera_config_;
   CameraCapture capture_;
   FrontalFaceDetector detector_;
   CapturedFrame frame_;
+  std::uint64_t last_reconnects_ = 0;
 };
+
+// Loads ahead of time the one slow model that CameraHeadSource and ForeheadFdm would load —
+// dlib's 68-point predictor, 100 MB, ≈0.6–0.9 s here — and keeps it in memory while the handle
+// lives, so that making them later (the daemon's Devices, after the session clock has started)
+// costs only BlazeFace and the cascades (≈30 ms). Null when the config runs no camera pipeline
+// (vision.source is not camera and vision.fdm.device is none, or vision.landmarks: keypoints).
+// Throws ModelError like the sources would.
+std::shared_ptr<const void> preload_models(const Config& config);
 
 }  // namespace eyecontact::vision

@@ -28,6 +28,9 @@ struct AnalyzerOptions {
   double profile_yaw_rad = deg_to_rad(70.0);   // what a profile-cascade hit reports
   double frontal_max_yaw_rad = deg_to_rad(15.0);
   double frontal_max_pitch_rad = deg_to_rad(15.0);
+  // dlib 68: average the fit with the fit on the mirrored face (Dlib68Landmarker;
+  // vision.mirror_landmarks).
+  bool mirror_average = true;
 
   // The head tracker's options, and the forehead camera's (its own detector and thresholds).
   static AnalyzerOptions head(const VisionConfig& v);

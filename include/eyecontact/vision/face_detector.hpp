@@ -23,10 +23,18 @@ class ModelError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Resolves a model path from the config: absolute paths as given; relative ones against the
-// current directory, then $EYECONTACT_MODEL_DIR, then the source tree's models/ folder (where
-// tools/fetch-models puts them). Throws ModelError naming `key` when none exists.
-std::string resolve_model_path(const std::string& path, std::string_view key);
+// Where a model path from the config is looked for, in order: an absolute path as given; a
+// relative one in `config_dir` (the config file's folder, VisionModelsConfig::config_dir; skipped
+// when empty), the current directory, $EYECONTACT_MODEL_DIR (the path, then its file name), the
+// installed data folder <prefix>/share/eyecontact (found from the running executable, so that
+// /usr/bin and /usr/local/bin installs both work; also the configured install prefix's), then the
+// source tree (where tools/fetch-models puts them).
+std::vector<std::string> model_search_paths(const std::string& path,
+                                            const std::string& config_dir = {});
+// The first of model_search_paths that is a file. Throws ModelError naming `key`, the paths tried
+// and how to fetch the model when none is.
+std::string resolve_model_path(const std::string& path, std::string_view key,
+                               const std::string& config_dir = {});
 
 class FaceDetector {
  public:

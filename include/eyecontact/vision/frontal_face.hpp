@@ -45,6 +45,7 @@ struct FdmObservation {
   bool frontal_raw = false;
   std::uint8_t faces = 0;
   double sight_yaw_rad = 0.0, sight_pitch_rad = 0.0;  // of the most frontal face
+  double confidence = 0.0;                             // … and its confidence (0: no pose)
 };
 
 // The functional core of the FDM: one frame in, the debounced verdict out. One thread.
@@ -53,6 +54,8 @@ class FrontalFaceDetector {
   explicit FrontalFaceDetector(const VisionConfig& v);  // loads the models (ModelError)
   FdmObservation update(const cv::Mat& frame, Nanos stamp, const CameraIntrinsics& k);
   FaceAnalyzer& analyzer() { return analyzer_; }
+  // Forget the verdict (a camera that was reconnected): "not looking" until on_frames again.
+  void reset() { debouncer_.reset(); }
 
  private:
   FaceAnalyzer analyzer_;

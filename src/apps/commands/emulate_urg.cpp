@@ -18,7 +18,7 @@ namespace {
 std::atomic<bool> g_stop{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
 
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
+extern "C" void emulate_urg_on_stop_signal(int) { g_stop.store(true); }
 
 struct EmulateUrgOptions {
   std::string link;
@@ -86,7 +86,7 @@ int run_emulate_urg(const EmulateUrgOptions& o) {
     return 1;
   }
   struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
+  sa.sa_handler = emulate_urg_on_stop_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);

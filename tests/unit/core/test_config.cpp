@@ -165,6 +165,21 @@ TEST(Config, DevicePortsArePathsNoneOrTcp) {
   EXPECT_EQ(e.issues()[1].key, "devices.ptu.port");
 }
 
+TEST(Config, TcpDevicePortsMustBeInRange) {
+  // The port becomes an unsigned short when the link opens: 65536 must not wrap to 0.
+  for (const char* bad : {"tcp:h:0", "tcp:h:65536", "tcp:h:99999999999", "tcp:h:", "tcp::80", ""}) {
+    EXPECT_FALSE(check_device_port(bad).empty()) << bad;
+  }
+  for (const char* good : {"tcp:h:1", "tcp:192.168.0.10:65535", "/dev/ttyACM0", "none"}) {
+    EXPECT_EQ(check_device_port(good), "") << good;
+  }
+  const auto e = parse_error("devices:\n  laser:\n    port: 'tcp:10.0.0.2:70000'\n");
+  ASSERT_EQ(e.issues().size(), 1u) << e.what();
+  EXPECT_EQ(e.issues()[0].key, "devices.laser.port");
+  EXPECT_EQ(e.issues()[0].line, 3);
+  EXPECT_NE(e.issues()[0].message.find("1-65535"), std::string::npos) << e.what();
+}
+
 TEST(Config, BodyAndSimSections) {
   const Config c = parse_config(
       "body:\n  particles: 500\n  max_turn_rate_deg_s: 90\nsim:\n  person: {x_m: 2, y_m: 0.5, "

@@ -58,6 +58,32 @@ TEST(RecordWriter, AppendsOneLinePerRecordFromManyThreads) {
   EXPECT_EQ(s.lost(), 0u);
 }
 
+TEST(RecordWriter, FastSimulationWaitsForTheWriterInsteadOfLosingRecords) {
+  // A tiny queue and a producer far faster than the disk: with wait_when_full (the fast
+  // lockstep simulation) every record lands, in order; without it the same burst loses some.
+  test_support::TempDir dir;
+  auto burst = [&](const std::string& name, bool wait) {
+    const std::string path = dir.path() + "/" + name;
+    VirtualClock clock;
+    RecordWriter w({path, 64, 0ms, 200ms, wait}, clock, Nanos{0});
+    w.start();
+    for (int i = 0; i < 20000; ++i) {
+      Record r(0.001 * i, "test");
+      r.field("i", i);
+      w.submit(r);
+    }
+    w.stop(5s);
+    return std::make_pair(read_lines(path), w.stats());
+  };
+  const auto [lines, stats] = burst("wait.jsonl", true);
+  ASSERT_EQ(lines.size(), 20000u);
+  for (int i = 0; i < 20000; ++i) ASSERT_EQ(lines[static_cast<std::size_t>(i)]["i"].get<int>(), i);
+  EXPECT_EQ(stats.lost(), 0u);
+  const auto [lossy_lines, lossy] = burst("lossy.jsonl", false);
+  EXPECT_GT(lossy.lost_queue_full, 0u) << "the burst did not overrun the queue: the test is void";
+  EXPECT_EQ(lossy.written + lossy.lost_queue_full, 20000u);
+}
+
 TEST(RecordWriter, IsAppendOnlyAcrossSessions) {
   test_support::TempDir dir;
   const std::string path = dir.path() + "/events.jsonl";

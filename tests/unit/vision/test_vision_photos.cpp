@@ -4,9 +4,14 @@
 // invariance with intrinsics that follow the image, and golden values against regressions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include <opencv2/imgproc.hpp>
 
@@ -51,7 +56,45 @@ class Photos : public ::testing::Test {
 };
 std::unique_ptr<FaceAnalyzer> Photos::analyzer_;
 
-const std::string kPortraits[] = {kAstronaut, kGraceHopper, kHelen1, kHelen2};
+// The four clean portraits, each with a bound on its single-frame pitch noise: the SD of the pitch
+// over frames that differ only by camera noise, pinned by PerFramePoseNoiseIsBounded (measured
+// 0.57°, 2.31°, 0.27°, 0.41°; README "Vision"). The dlib predictor is sensitive to its input at
+// the sub-pixel level (a 1 % shift of the box moves grace_hopper's brows by 2–3 px), and the
+// generic-face PnP turns that into pitch. Two single frames of one head therefore differ in pitch
+// by up to ≈2√2 of that SD, which is what single-frame comparisons allow (at least 2.5°); the
+// tracker's filtered pose on video is what must stay within 2° (MirroredVideoKeepsPitch).
+struct Portrait {
+  std::string path;
+  double pitch_noise_deg;
+};
+const Portrait kPortraits[] = {
+    {kAstronaut, 1.2}, {kGraceHopper, 3.0}, {kHelen1, 0.6}, {kHelen2, 0.6}};
+double single_frame_tolerance_deg(const Portrait& p) {
+  return std::max(2.5, 2.0 * std::sqrt(2.0) * p.pitch_noise_deg);
+}
+
+// `n` copies of `img` with camera noise (Gaussian, SD 2 grey levels; seeded), as a still head in
+// front of a real camera gives.
+std::vector<cv::Mat> noisy_frames(const cv::Mat& img, int n, std::uint64_t seed) {
+  cv::RNG rng(seed);
+  std::vector<cv::Mat> out;
+  for (int i = 0; i < n; ++i) {
+    cv::Mat noise(img.size(), CV_16SC3), f;
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, 2.0);
+    img.convertTo(f, CV_16SC3);
+    f += noise;
+    f.convertTo(f, CV_8UC3);
+    out.push_back(f);
+  }
+  return out;
+}
+
+double sd(const std::vector<double>& v) {
+  double mean = 0.0, sq = 0.0;
+  for (double x : v) mean += x / static_cast<double>(v.size());
+  for (double x : v) sq += (x - mean) * (x - mean) / static_cast<double>(v.size());
+  return std::sqrt(sq);
+}
 
 TEST_F(Photos, FindsExactlyOneFaceOnEachPortrait) {
   for (const std::string& p : {kAstronaut, kGraceHopper, kHelen1, kHelen2, kCamera}) {
@@ -83,18 +126,67 @@ TEST_F(Photos, FindsASmallFaceInTiles) {
 }
 
 TEST_F(Photos, MirroringNegatesYawAndRollKeepsPitch) {
-  for (const std::string& p : kPortraits) {
-    SCOPED_TRACE(p);
-    const cv::Mat img = load(p);
+  for (const Portrait& p : kPortraits) {
+    SCOPED_TRACE(p.path);
+    const cv::Mat img = load(p.path);
     cv::Mat flipped;
     cv::flip(img, flipped, 1);
     const FaceResult a = one_face(img), b = one_face(flipped);
-    // Measured (README "Vision"): |Δyaw| ≤ 1.2°, |Δroll| ≤ 1.0°, |Δpitch| ≤ 3.5° (grace_hopper):
-    // the dlib predictor is not exactly mirror-symmetric, and pitch is its weakest axis.
-    EXPECT_NEAR(deg(a.pose.yaw_rad), -deg(b.pose.yaw_rad), 2.5);
-    EXPECT_NEAR(deg(a.pose.roll_rad), -deg(b.pose.roll_rad), 2.5);
-    EXPECT_NEAR(deg(a.pose.pitch_rad), deg(b.pose.pitch_rad), 4.0);
-    EXPECT_NEAR(a.pose.position_m.y(), -b.pose.position_m.y(), 0.02);
+    // Measured (README "Vision"): |Δyaw| ≤ 0.4°, |Δroll| ≤ 0.3°, |Δpitch| ≤ 1.9° (astronaut).
+    // The landmarks are mirror-averaged (Dlib68Landmarker), so what is left is the detector's
+    // box, which moves by 1–2 px under mirroring, and the predictor's pitch noise.
+    EXPECT_NEAR(deg(a.pose.yaw_rad), -deg(b.pose.yaw_rad), 1.5);
+    EXPECT_NEAR(deg(a.pose.roll_rad), -deg(b.pose.roll_rad), 1.5);
+    EXPECT_NEAR(deg(a.pose.pitch_rad), deg(b.pose.pitch_rad), single_frame_tolerance_deg(p));
+    EXPECT_NEAR(a.pose.position_m.y(), -b.pose.position_m.y(), 0.01);
+  }
+}
+
+TEST_F(Photos, PerFramePoseNoiseIsBounded) {
+  // A still head, 12 camera frames: how much a single frame's angles scatter.
+  for (const Portrait& p : kPortraits) {
+    SCOPED_TRACE(p.path);
+    std::vector<double> yaw, pitch, roll;
+    for (const cv::Mat& f : noisy_frames(load(p.path), 12, 7)) {
+      const FaceResult r = one_face(f);
+      yaw.push_back(deg(r.pose.yaw_rad));
+      pitch.push_back(deg(r.pose.pitch_rad));
+      roll.push_back(deg(r.pose.roll_rad));
+    }
+    std::cout << fmt::format("per-frame SD {}: yaw {:.2f}°, pitch {:.2f}°, roll {:.2f}°\n",
+                             p.path.substr(p.path.rfind('/') + 1), sd(yaw), sd(pitch), sd(roll));
+    EXPECT_LT(sd(pitch), p.pitch_noise_deg);
+    EXPECT_LT(sd(yaw), 0.8);
+    EXPECT_LT(sd(roll), 0.5);
+  }
+}
+
+TEST_F(Photos, MirroredVideoKeepsPitch) {
+  // What the daemon reports: the tracker's filtered pose after 1 s (30 frames) of a still head
+  // with camera noise, and of the mirror image of the same frames. Measured ≤ 0.9° pitch,
+  // ≤ 1.3° yaw, ≤ 0.2° roll.
+  for (const Portrait& p : kPortraits) {
+    SCOPED_TRACE(p.path);
+    const std::vector<cv::Mat> frames = noisy_frames(load(p.path), 30, 11);
+    HeadPose last[2];
+    for (int mirrored = 0; mirrored < 2; ++mirrored) {
+      HeadTracker tracker(HeadTrackerOptions{});
+      std::int64_t t = 0;
+      for (const cv::Mat& f : frames) {
+        cv::Mat in = f;
+        if (mirrored) cv::flip(f, in, 1);
+        last[mirrored] = tracker.update(in, Nanos{t += 33'333'333}, intrinsics_for(in)).pose;
+      }
+      ASSERT_NE(last[mirrored].quality, PoseQuality::kNone);
+    }
+    std::cout << fmt::format("mirrored video {}: Δyaw {:.2f}°, Δpitch {:.2f}°, Δroll {:.2f}°\n",
+                             p.path.substr(p.path.rfind('/') + 1),
+                             deg(last[0].yaw_rad + last[1].yaw_rad),
+                             deg(last[0].pitch_rad - last[1].pitch_rad),
+                             deg(last[0].roll_rad + last[1].roll_rad));
+    EXPECT_NEAR(deg(last[0].yaw_rad), -deg(last[1].yaw_rad), 2.0);
+    EXPECT_NEAR(deg(last[0].roll_rad), -deg(last[1].roll_rad), 2.0);
+    EXPECT_NEAR(deg(last[0].pitch_rad), deg(last[1].pitch_rad), 2.0);
   }
 }
 
@@ -102,10 +194,10 @@ TEST_F(Photos, RotatingTheImageIsACameraRoll) {
   // Rotating the image counter-clockwise by θ about the principal point = rolling the camera:
   // the head's rotation in the camera frame becomes Rx(−θ)·R (x = optical axis), so roll grows
   // by θ and, for a head that is not frontal, yaw and pitch mix by exactly that rotation.
-  for (const std::string& p : kPortraits)
+  for (const Portrait& p : kPortraits)
     for (double theta : {-15.0, 15.0}) {
-      SCOPED_TRACE(p + " theta " + std::to_string(theta));
-      const cv::Mat img = load(p);
+      SCOPED_TRACE(p.path + " theta " + std::to_string(theta));
+      const cv::Mat img = load(p.path);
       cv::Mat rotated;
       const cv::Mat m = cv::getRotationMatrix2D(
           cv::Point2f(0.5f * static_cast<float>(img.cols), 0.5f * static_cast<float>(img.rows)),
@@ -114,15 +206,18 @@ TEST_F(Photos, RotatingTheImageIsACameraRoll) {
       const FaceResult a = one_face(img), b = one_face(rotated);
       const Eigen::Matrix3d predicted =
           Eigen::AngleAxisd(deg_to_rad(-theta), Eigen::Vector3d::UnitX()).matrix() * a.pose.rotation;
-      EXPECT_LT(rotation_gap_deg(predicted, b.pose.rotation), 3.5);
-      EXPECT_NEAR(deg(angle_diff(b.pose.roll_rad, a.pose.roll_rad)), theta, 3.0);
+      // Measured: within 1.7° (grace_hopper), the roll change within 0.6° of θ.
+      EXPECT_LT(rotation_gap_deg(predicted, b.pose.rotation), single_frame_tolerance_deg(p));
+      EXPECT_NEAR(deg(angle_diff(b.pose.roll_rad, a.pose.roll_rad)), theta, 1.5);
     }
 }
 
 TEST_F(Photos, ScaleAndCropLeaveThePoseAlone) {
-  for (const std::string& p : kPortraits) {
-    SCOPED_TRACE(p);
-    const cv::Mat img = load(p);
+  // Measured: rotation within 1.4° (4.5° on grace_hopper, its pitch noise), distance within 1 %.
+  for (const Portrait& p : kPortraits) {
+    SCOPED_TRACE(p.path);
+    const double tolerance = single_frame_tolerance_deg(p);
+    const cv::Mat img = load(p.path);
     const CameraIntrinsics k = intrinsics_for(img);
     const FaceResult a = one_face(img, k);
     for (double s : {0.75, 1.5}) {
@@ -130,8 +225,8 @@ TEST_F(Photos, ScaleAndCropLeaveThePoseAlone) {
       cv::Mat scaled;
       cv::resize(img, scaled, cv::Size(), s, s, s < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
       const FaceResult b = one_face(scaled, k.scaled(s));
-      EXPECT_LT(rotation_gap_deg(a.pose.rotation, b.pose.rotation), 4.0);
-      EXPECT_NEAR(b.pose.position_m.norm() / a.pose.position_m.norm(), 1.0, 0.05);
+      EXPECT_LT(rotation_gap_deg(a.pose.rotation, b.pose.rotation), tolerance);
+      EXPECT_NEAR(b.pose.position_m.norm() / a.pose.position_m.norm(), 1.0, 0.03);
     }
     // A crop with a face-width margin, the same lens (principal point moved with the crop).
     const cv::Rect2f box = a.detection.box;
@@ -139,23 +234,25 @@ TEST_F(Photos, ScaleAndCropLeaveThePoseAlone) {
                                               3 * box.width, 3 * box.height)) &
                           cv::Rect(0, 0, img.cols, img.rows);
     const FaceResult c = one_face(img(crop).clone(), k.cropped(crop.x, crop.y));
-    EXPECT_LT(rotation_gap_deg(a.pose.rotation, c.pose.rotation), 4.0);
-    EXPECT_NEAR(c.pose.position_m.norm() / a.pose.position_m.norm(), 1.0, 0.05);
+    EXPECT_LT(rotation_gap_deg(a.pose.rotation, c.pose.rotation), tolerance);
+    EXPECT_NEAR(c.pose.position_m.norm() / a.pose.position_m.norm(), 1.0, 0.03);
   }
 }
 
 TEST_F(Photos, GoldenValues) {
-  // Recorded from this pipeline (BlazeFace front 1.2.0, dlib 19.24 sp68, canonical mesh, 60° hfov)
-  // to catch regressions; they are not ground truth (README "Vision").
+  // Recorded from this pipeline (BlazeFace front 1.2.0, dlib 19.24 sp68 mirror-averaged at
+  // ≥ 320 px, canonical mesh, 60° hfov) to catch regressions; they are not ground truth
+  // (README "Vision"). grace_hopper's pitch has 2.4° of per-frame noise: a change anywhere
+  // upstream (even a sub-pixel one) moves it, and the values must then be recorded again.
   const struct {
     std::string path;
     double yaw, pitch, roll;
   } golden[] = {
-      {kAstronaut, 4.5, -5.8, -2.8},
-      {kGraceHopper, -1.3, -2.8, 2.2},
-      {kHelen1, -9.9, -13.8, -3.4},
-      {kHelen2, -11.7, -5.0, 1.0},
-      {kCamera, -3.5, -37.7, -4.9},
+      {kAstronaut, 4.6, -7.5, -2.7},
+      {kGraceHopper, -1.5, -4.5, 2.8},
+      {kHelen1, -10.5, -13.9, -3.0},
+      {kHelen2, -12.2, -3.9, 0.7},
+      {kCamera, -1.4, -40.8, -4.0},
   };
   for (const auto& g : golden) {
     SCOPED_TRACE(g.path);
@@ -172,15 +269,17 @@ TEST_F(Photos, CascadeBaselinesFindThePortraits) {
     o.detector = kind;
     o.profile_fallback = false;
     FaceAnalyzer cascade(o);
-    for (const std::string& p : {kGraceHopper, kHelen2}) {
-      SCOPED_TRACE(p);
-      const cv::Mat img = load(p);
+    for (const Portrait& p : {kPortraits[1], kPortraits[3]}) {  // grace_hopper, 230501201_1
+      SCOPED_TRACE(p.path);
+      const cv::Mat img = load(p.path);
       const std::vector<FaceResult> f = cascade.analyze(img, intrinsics_for(img));
       ASSERT_GE(f.size(), 1u);
-      // Same face as BlazeFace's, and the same pose within a few degrees.
+      // Same face as BlazeFace's, and the same pose within a few degrees (another box: another
+      // draw of the landmark noise; measured 6.5° haar on grace_hopper, ≤ 1.9° otherwise).
       const FaceResult b = one_face(img);
       EXPECT_GT(iou(f.front().detection.box, b.detection.box), 0.4f);
-      EXPECT_LT(rotation_gap_deg(f.front().pose.rotation, b.pose.rotation), 6.0);
+      EXPECT_LT(rotation_gap_deg(f.front().pose.rotation, b.pose.rotation),
+                single_frame_tolerance_deg(p) + 1.0);
     }
   }
 }

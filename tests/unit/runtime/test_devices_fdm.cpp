@@ -1,0 +1,114 @@
+// The robot's FDM as the daemon wires it: Devices makes the forehead camera's ForeheadGazeSource
+// when vision.fdm.device is set, and attach_gaze() points it at the pipeline's gaze channel, which
+// the loop reads. The camera here is an image sequence of Debian's photos: frontal portraits,
+// then frames of dlib's face-free video.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "eyecontact/runtime/devices.hpp"
+#include "eyecontact/runtime/pipeline.hpp"
+#include "eyecontact/vision/forehead_gaze_source.hpp"
+#include "test_support/temp_dir.hpp"
+#include "unit/vision/photos.hpp"
+
+namespace eyecontact {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string write_sequence(const test_support::TempDir& dir, int faces, int empty) {
+  const cv::Mat portrait = vision::photos::load(vision::photos::kGraceHopper);
+  cv::Mat face(480, 640, CV_8UC3, cv::Scalar(40, 40, 40));
+  if (!portrait.empty()) {
+    cv::Mat small;
+    cv::resize(portrait, small, cv::Size(256, 300), 0, 0, cv::INTER_AREA);
+    small.copyTo(face(cv::Rect(200, 90, 256, 300)));
+  }
+  int n = 0;
+  for (int i = 0; i < faces; ++i) cv::imwrite(fmt::format("{}/f{:03d}.png", dir.path(), n++), face);
+  for (int i = 0; i < empty; ++i) {
+    const cv::Mat f = vision::photos::load(fmt::format(
+        "/usr/share/doc/libdlib19.1/examples/video_frames/frame_{:06d}.jpg", 100 + i));
+    cv::Mat big(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
+    if (!f.empty()) cv::resize(f, big, big.size());
+    cv::imwrite(fmt::format("{}/f{:03d}.png", dir.path(), n++), big);
+  }
+  return dir.path() + "/f%03d.png";
+}
+
+Config robot_config(const std::string& fdm_device) {
+  Config c;
+  c.devices.laser.port = "none";
+  c.devices.ptu.port = "none";
+  c.vision.source = HeadInput::kNone;
+  c.vision.fdm.device = fdm_device;
+  c.vision.fdm.on_frames = 3;
+  c.vision.fdm.off_frames = 3;
+  c.vision.camera.fps = 60.0;
+  return c;
+}
+
+TEST(DevicesFdm, TheForeheadCameraFeedsThePipelinesGazeChannel) {
+  test_support::TempDir dir;
+  const Config c = robot_config(write_sequence(dir, 6, 6));
+  SteadyClock clock;
+  Devices devices(c, /*sim=*/false, dir.path(), clock);
+  ASSERT_NE(devices.gaze_source(), nullptr);
+  EXPECT_NE(devices.describe().find("FDM on forehead camera " + c.vision.fdm.device),
+            std::string::npos)
+      << devices.describe();
+  Pipeline pipeline(c.queues, devices.components(), clock);
+  devices.attach_gaze(pipeline.channels().gaze);  // the daemon's line
+  LatestBox<GazeObservation>& gaze = pipeline.channels().gaze;
+  bool crossed = false;
+  GazeObservation last;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!(devices.gaze_source()->finished() && gaze.published() == 12) &&
+         std::chrono::steady_clock::now() < deadline) {
+    GazeObservation g;
+    if (gaze.take(g)) {
+      crossed = crossed || g.crossing;
+      last = g;
+    }
+    std::this_thread::sleep_for(1ms);
+  }
+  GazeObservation g;
+  if (gaze.take(g)) last = g;
+  devices.detach_gaze();
+  EXPECT_EQ(gaze.published(), 12u);
+  EXPECT_TRUE(crossed);
+  EXPECT_FALSE(last.crossing);
+  EXPECT_EQ(devices.gaze_source()->stats().crossings, 1u);
+}
+
+TEST(DevicesFdm, NoForeheadCameraNoFdm) {
+  test_support::TempDir dir;
+  SteadyClock clock;
+  Devices devices(robot_config("none"), false, dir.path(), clock);
+  EXPECT_EQ(devices.gaze_source(), nullptr);
+  EXPECT_NE(devices.describe().find("no FDM"), std::string::npos) << devices.describe();
+  LatestBox<GazeObservation> gaze;
+  devices.attach_gaze(gaze);  // no-op
+  devices.detach_gaze();
+  EXPECT_EQ(gaze.published(), 0u);
+}
+
+TEST(DevicesFdm, AMissingForeheadCameraStopsStartUp) {
+  test_support::TempDir dir;
+  SteadyClock clock;
+  try {
+    Devices devices(robot_config("/dev/video-eyecontact-none"), false, dir.path(), clock);
+    FAIL() << "the devices started without the forehead camera";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("vision.fdm.device"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace eyecontact
