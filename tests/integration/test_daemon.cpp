@@ -18,6 +18,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "test_support/notify_socket.hpp"
+#include "test_support/events.hpp"
 #include "test_support/process.hpp"
 #include "test_support/temp_dir.hpp"
 
@@ -27,6 +28,7 @@ namespace {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 using test_support::Process;
+using test_support::read_events;
 
 const std::string kDaemon = EYECONTACTD_PATH;
 #ifdef EYECONTACT_SLOW_BUILD
@@ -35,13 +37,6 @@ constexpr auto kPromptStop = 4s;  // sanitizers: the same shutdown, several time
 constexpr auto kPromptStop = 1s;  // the release binary's promise
 #endif
 
-std::vector<nlohmann::json> read_events(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<nlohmann::json> out;
-  std::string line;
-  while (std::getline(in, line)) out.push_back(nlohmann::json::parse(line));
-  return out;
-}
 
 // Waits until the session's record shows the loop running (its first `state` record), so a
 // signal hits a running session however slowly the binary starts (sanitizer builds).

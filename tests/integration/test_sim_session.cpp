@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "eyecontact/behaviour/method_table.hpp"
+#include "test_support/events.hpp"
 #include "test_support/process.hpp"
 #include "test_support/temp_dir.hpp"
 
@@ -28,22 +29,12 @@ namespace {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 using test_support::Process;
+using test_support::read_events;
+using test_support::slurp;
 
 const std::string kDaemon = EYECONTACTD_PATH;
 const std::string kTool = EYECONTACT_PATH;
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::vector<nlohmann::json> read_events(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<nlohmann::json> out;
-  std::string line;
-  while (std::getline(in, line)) out.push_back(nlohmann::json::parse(line));
-  return out;
-}
 
 // One fast session in `cwd` with a relative --log-dir, so that two runs from different folders
 // have the same effective config (and config_sha256).

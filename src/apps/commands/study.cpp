@@ -32,6 +32,7 @@
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/runtime/daemon.hpp"
+#include "eyecontact/sim/random.hpp"
 #include "registry.hpp"
 
 namespace {
@@ -70,14 +71,6 @@ struct Session {
   std::string outcome;  // from the episode record
 };
 
-// SplitMix64: independent, well-spread seeds from (study seed, participant, method).
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
 std::vector<Session> design(const StudyOptions& o) {
   std::vector<Session> sessions;
   const int width = std::max(2, static_cast<int>(std::to_string(o.participants).size()));
@@ -94,7 +87,7 @@ std::vector<Session> design(const StudyOptions& o) {
       s.situation = situation;
       s.method = kMethods[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
       s.position = k + 1;
-      s.seed = mix(mix(o.seed) ^ (static_cast<std::uint64_t>(i) << 8 |
+      s.seed = eyecontact::sim::splitmix64(eyecontact::sim::splitmix64(o.seed) ^ (static_cast<std::uint64_t>(i) << 8 |
                                   static_cast<std::uint64_t>(order[static_cast<std::size_t>(k)])));
       s.id = fmt::format("{}-{}", p, eyecontact::to_string(s.method));
       sessions.push_back(s);
