@@ -1,7 +1,7 @@
 // The robot's FDM as the daemon wires it: Devices makes the forehead camera's ForeheadGazeSource
 // when vision.fdm.device is set, and attach_gaze() points it at the pipeline's gaze channel, which
 // the loop reads. The camera here is an image sequence of Debian's photos: frontal portraits,
-// then frames of dlib's face-free video.
+// then frames of dlib's face-free video (unit/vision/fdm_frames.hpp).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -15,32 +15,14 @@
 #include "eyecontact/runtime/pipeline.hpp"
 #include "eyecontact/vision/forehead_gaze_source.hpp"
 #include "test_support/temp_dir.hpp"
-#include "unit/vision/photos.hpp"
+#include "unit/vision/fdm_frames.hpp"
 
 namespace eyecontact {
 namespace {
 
 using namespace std::chrono_literals;
 
-std::string write_sequence(const test_support::TempDir& dir, int faces, int empty) {
-  const cv::Mat portrait = vision::photos::load(vision::photos::kGraceHopper);
-  cv::Mat face(480, 640, CV_8UC3, cv::Scalar(40, 40, 40));
-  if (!portrait.empty()) {
-    cv::Mat small;
-    cv::resize(portrait, small, cv::Size(256, 300), 0, 0, cv::INTER_AREA);
-    small.copyTo(face(cv::Rect(200, 90, 256, 300)));
-  }
-  int n = 0;
-  for (int i = 0; i < faces; ++i) cv::imwrite(fmt::format("{}/f{:03d}.png", dir.path(), n++), face);
-  for (int i = 0; i < empty; ++i) {
-    const cv::Mat f = vision::photos::load(fmt::format(
-        "/usr/share/doc/libdlib19.1/examples/video_frames/frame_{:06d}.jpg", 100 + i));
-    cv::Mat big(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
-    if (!f.empty()) cv::resize(f, big, big.size());
-    cv::imwrite(fmt::format("{}/f{:03d}.png", dir.path(), n++), big);
-  }
-  return dir.path() + "/f%03d.png";
-}
+using vision::fdm_frames::write_sequence;
 
 Config robot_config(const std::string& fdm_device) {
   Config c;

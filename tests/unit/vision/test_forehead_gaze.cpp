@@ -15,6 +15,7 @@
 
 #include "eyecontact/vision/face_detector.hpp"
 #include "eyecontact/vision/forehead_gaze_source.hpp"
+#include "fdm_frames.hpp"
 #include "photos.hpp"
 #include "test_support/temp_dir.hpp"
 
@@ -23,40 +24,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-const std::string kVideoFrames = "/usr/share/doc/libdlib19.1/examples/video_frames/";
-
-// A 640×480 camera frame with a portrait in it (a face of about 110 px, a person at ≈1 m).
-cv::Mat portrait_frame(const std::string& path) {
-  cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(40, 40, 40));
-  const cv::Mat p = photos::load(path);
-  if (p.empty()) return frame;
-  const double s = 300.0 / p.rows;
-  cv::Mat small;
-  cv::resize(p, small, cv::Size(), s, s, cv::INTER_AREA);
-  small = small(cv::Rect(0, 0, std::min(small.cols, 400), small.rows));
-  small.copyTo(frame(cv::Rect(120, 90, small.cols, small.rows)));
-  return frame;
-}
-
-// A frame of dlib's face-free video (320×240), at the camera's 640×480.
-cv::Mat empty_frame(int n) {
-  const cv::Mat f = photos::load(fmt::format("{}frame_{:06d}.jpg", kVideoFrames, 100 + n));
-  cv::Mat big(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
-  if (!f.empty()) cv::resize(f, big, big.size(), 0, 0, cv::INTER_LINEAR);
-  return big;
-}
-
-// frames/f000.png …: `faces` frontal portraits (grace_hopper, astronaut alternating), then
-// `empty` frames of the face-free video. Returns the sequence pattern.
-std::string write_sequence(const test_support::TempDir& dir, int faces, int empty) {
-  int n = 0;
-  for (int i = 0; i < faces; ++i)
-    cv::imwrite(fmt::format("{}/f{:03d}.png", dir.path(), n++),
-                portrait_frame(i % 2 == 0 ? photos::kGraceHopper : photos::kAstronaut));
-  for (int i = 0; i < empty; ++i)
-    cv::imwrite(fmt::format("{}/f{:03d}.png", dir.path(), n++), empty_frame(i));
-  return dir.path() + "/f%03d.png";
-}
+using fdm_frames::write_sequence;
 
 Config fdm_config(const std::string& device) {
   Config c;
