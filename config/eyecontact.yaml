@@ -158,6 +158,7 @@ behaviour:                # the eye-contact state machine (ECM, paper §4.3, §6
   rest_pan_deg: 0         # the rest direction, pan relative to frames.robot_head.yaw_deg
   arrive_tolerance_deg: 1.0   # a head motion's waypoint counts as reached within this
   gaze_end_timeout_s: 10  # the episode record waits at most this for the gaze to end
+  fault_settle_s: 0.5     # after a device fault has cleared, the FSM and the head hold this long
 
 sim:                      # used only with --sim
   seed: 1                 # 0 … 2^63-1: the same seed gives the same session

@@ -4,17 +4,24 @@
 
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/logging.hpp"
 #include "eyecontact/core/version.hpp"
 #include "eyecontact/runtime/daemon.hpp"
+#include "eyecontact/sim/fault_plan.hpp"
 #include "cli_support.hpp"
 
 namespace {
 
 std::string identifier_check(const std::string& s) { return eyecontact::check_identifier(s); }
 std::string port_check(const std::string& s) { return eyecontact::check_device_port(s); }
+std::string sim_fault_check(const std::string& s) {
+  std::string error;
+  if (!eyecontact::sim::parse_planned_fault(s, &error)) return error;
+  return {};
+}
 std::string camera_check(const std::string& s) {
   if (s.empty()) return "must not be empty";
   if (s.front() == '-') return "a device or file, not an option (a file named -x is ./-x)";
@@ -32,6 +39,8 @@ Examples:
   eyecontactd --config my.yaml --check-config       validate a config and print the result
   eyecontactd --ptu-port none --camera none         a robot session with the laser only
   eyecontactd --head-udp 5005 --laser-port /dev/ttyACM0   head poses from another tracker
+  eyecontactd --sim --sim-fault laser:unplug@70+2 --sim-fault ptu:silence@80+3
+                                                    rehearse device faults in simulation
 
 Device flags (--laser-port, --ptu-port, --camera, --head-udp) override the config for this run
 and are not allowed with --sim, whose devices are emulated. A device set to none is disabled:
@@ -72,8 +81,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 86400.0))
       ->type_name("SECONDS");
   auto* sim = app.add_flag("--sim", o.sim, "run against emulated devices and a virtual participant");
-  app.add_flag("--fast", o.fast, "with --sim: lockstep on a virtual clock, as fast as possible")
-      ->needs(sim);
+  auto* fast = app.add_flag("--fast", o.fast,
+                            "with --sim: lockstep on a virtual clock, as fast as possible")
+                   ->needs(sim);
+  std::vector<std::string> sim_faults;
+  app.add_option("--sim-fault", sim_faults,
+                 "with --sim (real time): an emulated device fault, DEVICE:KIND@START[+SECONDS] "
+                 "(laser|ptu, unplug|silence|garbage; e.g. laser:unplug@30+2); repeatable")
+      ->check(CLI::Validator(sim_fault_check, ""))
+      ->type_name("SPEC")
+      ->needs(sim)
+      ->excludes(fast);
   app.add_option("--seed", seed, "random seed (simulation, particle filter)")->type_name("N");
   app.add_option("--situation", situation, "with --sim: what the virtual participant attends to")
       ->check(CLI::IsMember({"CFOV", "NPFOV", "FPFOV", "OFOV"}))
@@ -130,6 +148,17 @@ int main(int argc, char** argv) {
   if (app.count("--ptu-port")) o.ptu_port = ptu_port;
   if (app.count("--camera")) o.camera = camera;
   if (app.count("--head-udp")) o.head_udp_port = head_udp;
+  {
+    std::vector<eyecontact::sim::PlannedFault> faults;
+    for (const std::string& f : sim_faults) faults.push_back(*eyecontact::sim::parse_planned_fault(f, nullptr));
+    std::string error;
+    auto plan = eyecontact::sim::make_fault_plan(std::move(faults), &error);
+    if (!plan) {
+      std::cerr << "eyecontactd: --sim-fault: " << error << "\n" << app.help() << "\n";
+      return 2;
+    }
+    o.sim_faults = std::move(*plan);
+  }
 
   try {
     return eyecontact::run_daemon(o);

@@ -223,6 +223,22 @@ const CommandList& EyeContactFsm::tick(const FsmInput& input) {
     }
   }
 
+  const std::string_view s = machine_.current();
+  const bool holdable = s != states::kIdle && s != states::kObserve && s != states::kDone;
+  if (input.hold && holdable) {
+    if (!holding_) {
+      holding_ = true;
+      hold_start_ = input.now;
+    }
+    return ctx_.out;  // an abort of this tick has already turned AWAY; it runs after the hold
+  }
+  if (holding_) {
+    // Resume: the timers carry on where they stood.
+    holding_ = false;
+    const Nanos held = input.now - hold_start_;
+    ctx_.state_entered += held;
+    ctx_.running.start += held;  // also after the action ended: the latency runs from it
+  }
   machine_.tick(ctx_);
   return ctx_.out;
 }

@@ -30,8 +30,19 @@ void MotionPlanner::start(const Command& c) {
   active_ = true;
 }
 
+void MotionPlanner::hold(PtuCommand& halt) {
+  if (active_ && in_flight_) {
+    --next_;  // send the interrupted waypoint again on resume
+    in_flight_ = false;
+  }
+  held_ = true;
+  halt = PtuCommand{};
+  halt.kind = PtuCommand::Kind::kHalt;
+  halt.seq = next_ptu_seq_++;
+}
+
 bool MotionPlanner::tick(const PtuState* state, PtuCommand& out) {
-  if (!active_) return false;
+  if (!active_ || held_) return false;
   if (in_flight_) {
     // Reached: the unit acknowledged this waypoint, has stopped, and is within tolerance (a
     // clamped or refused move stops elsewhere: after the ack and the stop it counts as reached

@@ -382,6 +382,8 @@ void describe(V& v, Config& c) {
                 "a head motion's waypoint counts as reached within this (deg)");
     v.number("gaze_end_timeout_s", c.behaviour.gaze_end_timeout_s, 0.1, 600.0, "s",
              "the episode record waits at most this for the gaze to end");
+    v.number("fault_settle_s", c.behaviour.fault_settle_s, 0.0, 60.0, "s",
+             "after a device fault has cleared, the FSM and the head hold this long");
   });
   v.section("sim", "simulation (--sim) only", [&] {
     v.integer("seed", c.sim.seed, std::uint64_t{0}, std::uint64_t{std::numeric_limits<std::int64_t>::max()},

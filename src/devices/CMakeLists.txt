@@ -4,4 +4,6 @@ set(DEVICES_SOURCES "")
 include(${CMAKE_CURRENT_SOURCE_DIR}/serial/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scip/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/ptu/sources.cmake)
+# Device health as the loop sees it: fault records and the FSM's hold.
+list(APPEND DEVICES_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fault_monitor.cpp)
 eyecontact_module(devices SOURCES ${DEVICES_SOURCES} DEPENDS eyecontact::core util)

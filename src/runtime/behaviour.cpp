@@ -106,25 +106,49 @@ void Behaviour::tick(Nanos now, const WorldSnapshot& world, OperatorOverride op)
   in.motion_done_seq = planner_.done_seq();
   in.speech_done_seq = speech_done_seq_;
   in.op = op;
+  in.hold = world.hold;
   for (const Command& c : fsm_.tick(in)) dispatch(c, now);
+  hold_head(world);
   PtuCommand out;
-  if (planner_.tick(world.ptu ? &*world.ptu : nullptr, out)) {
-    if (channels_.ptu_commands.try_push(out)) {
-      channels_.ptu_bell.ring();
-    } else {
-      ++ptu_dropped_;
-    }
-  }
+  if (planner_.tick(world.ptu ? &*world.ptu : nullptr, out)) push_ptu(out);
   publish_eyes(now, world);
   // What the robot is doing, for the people around it (the simulator's participant).
   RobotActivity a;
   a.stamp = now;
-  a.acting[0] = planner_.active() && motion_kind_ == Command::Kind::kHeadTurn;
-  a.acting[1] = planner_.active() && motion_kind_ == Command::Kind::kHeadShake;
+  a.acting[0] = planner_.moving() && motion_kind_ == Command::Kind::kHeadTurn;
+  a.acting[1] = planner_.moving() && motion_kind_ == Command::Kind::kHeadShake;
   a.acting[2] = speaking_seq_ != 0 && speech_done_seq_ < speaking_seq_;
   a.acting[3] = blink_seq_ != 0 && now < blink_end_;
   a.pan_rad = world.ptu ? world.ptu->pan_rad : 0.0;
   channels_.robot.publish(a);
+}
+
+void Behaviour::hold_head(const WorldSnapshot& world) {
+  // A fault: stop the head. A PTU fault halts a connected unit once per hold even when it stands
+  // still (its state is in doubt); after that only a moving head is halted again. A unit that
+  // comes back after a lost line is halted by its driver. The plan carries on after the hold.
+  const bool ptu_up = world.ptu && world.ptu->connected;
+  const bool moving = planner_.moving() || (ptu_up && world.ptu->moving);
+  if ((world.hold && !planner_.held()) || world.ptu_fault) {
+    PtuCommand halt;
+    planner_.hold(halt);
+    if (ptu_up && (moving || (world.ptu_fault && !halted_in_hold_))) {
+      push_ptu(halt);
+      halted_in_hold_ = true;
+    }
+  }
+  if (!world.hold && planner_.held()) {
+    planner_.resume();
+    halted_in_hold_ = false;
+  }
+}
+
+void Behaviour::push_ptu(const PtuCommand& c) {
+  if (channels_.ptu_commands.try_push(c)) {
+    channels_.ptu_bell.ring();
+  } else {
+    ++ptu_dropped_;
+  }
 }
 
 void Behaviour::dispatch(const Command& c, Nanos now) {

@@ -350,6 +350,12 @@ int run_daemon(const DaemonOptions& o) {
   Behaviour behaviour(cfg, *method, pipeline.channels(), *records,
                       BehaviourPorts{speaker.get(), eyes.get(), fast}, origin);
   session.attach(&behaviour);
+  if (devices) {
+    FaultMonitorParams fp;
+    fp.settle_s = cfg.behaviour.fault_settle_s;
+    session.watch(devices->health(), fp);
+    devices->inject_faults(o.sim_faults, session_clock, origin, records.get());
+  }
   SystemdNotifier notifier;
   DaemonTick body(session, pipeline, loop, notifier, *records, fast);
   notifier.ready();
@@ -365,6 +371,7 @@ int run_daemon(const DaemonOptions& o) {
   }
   notifier.stopping();
   const Nanos end = session_clock.now();
+  if (devices) devices->stop_faults();  // the emulated devices come back before shutdown
 
   // 8. Orderly shutdown: the head goes home, threads stop, then the closing record, the writer.
   if (fast) {
@@ -405,6 +412,7 @@ int run_daemon(const DaemonOptions& o) {
         .field("ptu_commands", ch.ptu_commands.dropped())
         .end_object();
     r.field("records_lost", rs.lost());
+    r.field("faults", session.faults() ? session.faults()->fault_records() : std::uint64_t{0});
     r.field("realtime", rt.fifo_granted).field("memory_locked", rt.memlock_granted);
     records->submit(r);
   }

@@ -1,5 +1,7 @@
 #include "eyecontact/runtime/devices.hpp"
 
+#include <stdexcept>
+
 #include <fmt/format.h>
 
 #include "eyecontact/devices/ptu/driver.hpp"
@@ -10,6 +12,7 @@
 #include "eyecontact/devices/serial/model_link.hpp"
 #include "eyecontact/devices/ptu/model.hpp"
 #include "eyecontact/devices/scip/urg_model.hpp"
+#include "eyecontact/runtime/fault_injector.hpp"
 #include "eyecontact/runtime/sim_world.hpp"
 #include "eyecontact/vision/camera_sources.hpp"
 #include "eyecontact/vision/forehead_gaze_source.hpp"
@@ -132,10 +135,13 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
   // (vision.source). A missing model or an unbindable port throws: the daemon refuses to start.
   if (!sim) {
     switch (c.vision.source) {
-      case HeadInput::kCamera:
-        head_ = std::make_unique<vision::CameraHeadSource>(c, clock);
+      case HeadInput::kCamera: {
+        auto camera = std::make_unique<vision::CameraHeadSource>(c, clock);
+        camera_health_ = &camera->health();
+        head_ = std::move(camera);
         head_kind_ = "camera " + c.vision.camera.device;
         break;
+      }
       case HeadInput::kUdp:
         head_ = std::make_unique<vision::UdpHeadSource>(c, clock);
         head_kind_ = fmt::format("UDP {}:{}", c.vision.udp.bind, c.vision.udp.port);
@@ -158,8 +164,23 @@ void Devices::detach_gaze() {
   if (gaze_) gaze_->stop();
 }
 
+void Devices::inject_faults(std::vector<sim::PlannedFault> plan, Clock& clock, Nanos origin,
+                            RecordSink* records) {
+  if (plan.empty()) return;
+  if (!laser_emulator_ && !ptu_emulator_)
+    throw std::invalid_argument("planned faults need the emulated devices of --sim (not --fast)");
+  injector_ = std::make_unique<FaultInjector>(std::move(plan), laser_emulator_.get(),
+                                              ptu_emulator_.get(), clock, origin, records);
+  injector_->start();
+}
+
+void Devices::stop_faults() {
+  if (injector_) injector_->stop();
+}
+
 Devices::~Devices() {
   detach_gaze();  // before anything it might publish to goes away
+  injector_.reset();  // the emulators come back healthy before the drivers close
   // Drivers first (QT to the laser, link closed), then the emulators they talk to.
   laser_.reset();
   ptu_.reset();
@@ -167,6 +188,15 @@ Devices::~Devices() {
   ptu_emulator_.reset();
   urg_model_.reset();
   ptu_model_.reset();
+}
+
+std::array<const DeviceHealth*, kWatchedDevices> Devices::health() const {
+  std::array<const DeviceHealth*, kWatchedDevices> h{};
+  if (laser_) h[static_cast<std::size_t>(WatchedDevice::kLaser)] = &laser_->health();
+  if (ptu_) h[static_cast<std::size_t>(WatchedDevice::kPtu)] = &ptu_->health();
+  h[static_cast<std::size_t>(WatchedDevice::kCamera)] = camera_health_;
+  if (gaze_) h[static_cast<std::size_t>(WatchedDevice::kFdm)] = &gaze_->health();
+  return h;
 }
 
 Components Devices::components() const {

@@ -9,13 +9,28 @@ namespace eyecontact {
 Session::Session(SessionInfo info, Channels& channels, RecordSink& records, Nanos origin)
     : info_(std::move(info)), channels_(channels), records_(records), origin_(origin) {}
 
-void Session::read(Nanos) {
+void Session::watch(const std::array<const DeviceHealth*, kWatchedDevices>& health,
+                    FaultMonitorParams params) {
+  health_ = health;
+  faults_.emplace(params, records_);
+  for (std::size_t i = 0; i < kWatchedDevices; ++i)
+    if (health_[i] != nullptr) faults_->watch(static_cast<WatchedDevice>(i));
+}
+
+void Session::read(Nanos now) {
   if (channels_.bodies.take(bodies_)) world_.bodies = bodies_;
   if (channels_.heads.take(head_)) world_.head = head_;
   if (channels_.situation.take(situation_)) world_.situation = situation_;
   if (channels_.gaze.take(gaze_)) world_.gaze = gaze_;
   fresh_ptu_ = channels_.ptu_state.take(ptu_);
   if (fresh_ptu_) world_.ptu = ptu_;
+  if (faults_) {
+    for (std::size_t i = 0; i < kWatchedDevices; ++i)
+      if (health_[i] != nullptr) snapshots_[i] = health_[i]->snapshot();
+    faults_->tick(now - origin_, snapshots_);
+    world_.hold = faults_->held();
+    world_.ptu_fault = faults_->ptu_fault_now();
+  }
 }
 
 void Session::update(Nanos now) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <unistd.h>
+
 #include "eyecontact/core/logging.hpp"
 
 namespace eyecontact::vision {
@@ -45,6 +47,7 @@ bool CameraCapture::open() {
   }
   if (!ok || !cap_.isOpened()) {
     ++stats_.open_failures;
+    health_.down(DeviceFault::kOpenFailed);
     if (stats_.open_failures == 1 || stats_.open_failures % 60 == 0)
       log->warn("camera {}: cannot open (attempt {}), retrying every {:.1f} s", options_.device,
                 stats_.open_failures, options_.reconnect_interval_s);
@@ -120,6 +123,9 @@ bool CameraCapture::read(CapturedFrame& out, std::chrono::milliseconds timeout) 
     ++stats_.read_failures;
     stats_.connected = false;
     cap_.release();
+    health_.down(::access(options_.device.c_str(), F_OK) == 0 || options_.device.rfind("/dev/", 0) != 0
+                     ? DeviceFault::kSilent
+                     : DeviceFault::kUnplugged);
     logging::get("camera")->warn("camera {}: no frame; reconnecting", options_.device);
     next_open_ = clock_.now() + from_seconds(options_.reconnect_interval_s);
     return false;
@@ -135,6 +141,7 @@ bool CameraCapture::read(CapturedFrame& out, std::chrono::milliseconds timeout) 
   }
   last_stamp_ = out.stamp;
   out.seq = stats_.frames++;
+  health_.up();
   return true;
 }
 

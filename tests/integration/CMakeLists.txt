@@ -24,6 +24,18 @@ if(EYECONTACT_SANITIZE)
 endif()
 add_dependencies(test_ops eyecontactd)
 
+# Fault handling end to end (issue 9): planned faults on the emulators of a real-time session.
+eyecontact_test(test_faults
+  SOURCES test_faults.cpp
+  DEPENDS nlohmann_json::nlohmann_json
+  LABELS threaded integration
+  TIMEOUT 400)
+target_compile_definitions(test_faults PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")
+if(EYECONTACT_SANITIZE)
+  target_compile_definitions(test_faults PRIVATE EYECONTACT_SLOW_BUILD=1)
+endif()
+add_dependencies(test_faults eyecontactd)
+
 # The systemd unit, checked by systemd's own tools (skipped where systemd-analyze is missing).
 find_program(SYSTEMD_ANALYZE systemd-analyze)
 if(SYSTEMD_ANALYZE)

@@ -96,6 +96,11 @@ struct FsmInput {
   std::uint32_t motion_done_seq = 0;  // last HT/HS/AWAY command seq the PTU has completed
   std::uint32_t speech_done_seq = 0;  // last RT command seq whose utterance has finished
   OperatorOverride op = OperatorOverride::kNone;
+  // A device the episode needs is down or has just had a fault (devices/fault_monitor.hpp):
+  // from WAIT_SITUATION on, the states do not run and their timers stand still; when the hold
+  // ends they carry on where they were (the held time counts toward no wait, timeout or
+  // latency). IDLE, OBSERVE and DONE run on: they move nothing.
+  bool hold = false;
 };
 
 enum class Outcome : std::uint8_t { kNone, kSuccess, kFailure, kAborted };
@@ -184,6 +189,8 @@ class EyeContactFsm final : private TransitionObserver {
   std::string_view state() const { return machine_.current(); }
   // The episode has been written (or the session ended without one) and the FSM is idle.
   bool done() const;
+  // The states stand still for FsmInput::hold.
+  bool holding() const { return holding_; }
   const EcContext::Episode& episode() const { return ctx_.episode; }
 
  private:
@@ -195,6 +202,8 @@ class EyeContactFsm final : private TransitionObserver {
   StateMachine<EcContext> machine_;
   bool started_ = false;
   bool last_crossing_ = false;
+  bool holding_ = false;
+  Nanos hold_start_{0};
 };
 
 }  // namespace eyecontact

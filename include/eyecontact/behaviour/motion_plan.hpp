@@ -33,12 +33,20 @@ class MotionPlanner {
   // Stops following the plan (operator abort is handled by the FSM's own AWAY; this is for
   // shutdown).
   void cancel() { active_ = false; }
+  // A device fault: stop following the plan and fill `halt` (the PTU command that stops the
+  // head). The waypoint in flight is sent again after resume(), so an interrupted HT or HS
+  // finishes where it was going.
+  void hold(PtuCommand& halt);
+  void resume() { held_ = false; }
+  bool held() const { return held_; }
 
   // One tick. `state` is the latest PTU state (null when none has arrived). Returns true with
   // `out` filled when a PTU command must be sent now.
   bool tick(const PtuState* state, PtuCommand& out);
 
   bool active() const { return active_; }
+  // Active and not held: the head is being moved.
+  bool moving() const { return active_ && !held_; }
   // The FSM seq of the last plan that reached its final waypoint (FsmInput::motion_done_seq).
   std::uint32_t done_seq() const { return done_seq_; }
   std::size_t waypoint_count() const { return count_; }
@@ -59,6 +67,7 @@ class MotionPlanner {
   std::size_t count_ = 0;
   std::size_t next_ = 0;       // next waypoint to send
   bool in_flight_ = false;     // a waypoint was sent and has not been reached
+  bool held_ = false;
   std::uint32_t ptu_seq_ = 0;  // seq of the PtuCommand in flight (the planner's own counter)
   std::uint32_t next_ptu_seq_ = 1;
   std::uint64_t short_stops_ = 0;

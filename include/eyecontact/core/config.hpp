@@ -203,6 +203,7 @@ struct BehaviourConfig {
   double rest_pan_rad = 0.0;                       // AWAY: pan relative to frames.robot_head
   double arrive_tolerance_rad = deg_to_rad(1.0);   // a waypoint is reached within this
   double gaze_end_timeout_s = 10.0;                // episode written at most this after AWARE
+  double fault_settle_s = 0.5;                     // the FSM holds this long after a fault
 };
 
 // The virtual room of the paper's experiment (§6.2): seven paintings P1–P7 on an arc around the

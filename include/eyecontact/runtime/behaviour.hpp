@@ -56,6 +56,8 @@ class Behaviour {
 
  private:
   void dispatch(const Command& c, Nanos now);
+  void hold_head(const WorldSnapshot& world);
+  void push_ptu(const PtuCommand& c);
   void poll_speech(Nanos now);
   void write_speech_record(Nanos now, const output::UtteranceResult& r);
   void publish_eyes(Nanos now, const WorldSnapshot& world);
@@ -78,6 +80,7 @@ class Behaviour {
   Nanos blink_end_{0};
   Nanos blink_start_{0};
   std::uint64_t ptu_dropped_ = 0;
+  bool halted_in_hold_ = false;  // a halt went to the PTU during this hold
   Command::Kind motion_kind_ = Command::Kind::kAway;
   std::uint32_t speaking_seq_ = 0;
   std::unique_ptr<struct UtteranceScratch> scratch_;

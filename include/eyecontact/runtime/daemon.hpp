@@ -5,9 +5,11 @@
 
 #include <cstdint>
 #include <optional>
+#include <vector>
 #include <string>
 
 #include "eyecontact/core/config.hpp"
+#include "eyecontact/sim/fault_plan.hpp"
 
 namespace eyecontact {
 
@@ -41,6 +43,8 @@ struct DaemonOptions {
   std::optional<std::string> camera;      // --camera: vision.camera.device, vision.source camera;
                                           //   "none": vision.source none (no head input)
   std::optional<int> head_udp_port;       // --head-udp: vision.source udp on vision.udp.port
+  // --sim-fault (real-time --sim only): device faults the emulators carry out.
+  std::vector<sim::PlannedFault> sim_faults;
 };
 
 // Loads the config named by the options (or the embedded one) and applies the flag overrides.

@@ -12,7 +12,9 @@
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
+#include "eyecontact/devices/fault_monitor.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
+#include "eyecontact/sim/fault_plan.hpp"
 #include "eyecontact/vision/head_source.hpp"
 
 namespace eyecontact {
@@ -29,6 +31,7 @@ class PtuDriver;
 class PtuModel;
 }  // namespace ptu
 class EllipseBodyTracker;
+class FaultInjector;
 class SharedScene;
 class SimWorld;
 namespace vision {
@@ -58,6 +61,17 @@ class Devices {
   void attach_gaze(LatestBox<GazeObservation>& gaze);
   // Stops the FDM thread; idempotent. ~Devices calls it first.
   void detach_gaze();
+  // The health of each configured device, by WatchedDevice (null = not configured; the
+  // simulated cameras have none).
+  std::array<const DeviceHealth*, kWatchedDevices> health() const;
+  // Real-time simulation: starts carrying out `plan` on the emulators (runtime/fault_injector.hpp),
+  // times relative to `origin`, with `sim_fault` records to `records`. Throws
+  // std::invalid_argument without emulators (robot, or --fast).
+  void inject_faults(std::vector<sim::PlannedFault> plan, Clock& clock, Nanos origin,
+                     RecordSink* records);
+  // Ends the plan (a running fault ends: the emulated device comes back); idempotent. Call it
+  // before the record writer stops.
+  void stop_faults();
   // The FDM, null when there is none (for stats).
   const vision::ForeheadGazeSource* gaze_source() const { return gaze_.get(); }
 
@@ -68,6 +82,8 @@ class Devices {
   std::unique_ptr<HeadSource> head_;  // the robot's HDTM (vision.source)
   std::unique_ptr<vision::ForeheadGazeSource> gaze_;  // the robot's FDM (vision.fdm.device)
   std::string head_kind_;
+  const DeviceHealth* camera_health_ = nullptr;  // the person camera (vision.source camera)
+  std::unique_ptr<FaultInjector> injector_;
   std::unique_ptr<scip::UrgEmulator> laser_emulator_;
   std::unique_ptr<ptu::PtuEmulator> ptu_emulator_;
   std::unique_ptr<scip::UrgModel> urg_model_;  // lockstep only

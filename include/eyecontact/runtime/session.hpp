@@ -9,6 +9,7 @@
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/record_sink.hpp"
+#include "eyecontact/devices/fault_monitor.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
 #include "eyecontact/runtime/tick_loop.hpp"
 
@@ -33,6 +34,9 @@ struct WorldSnapshot {
   std::optional<SituationEstimate> situation;
   std::optional<PtuState> ptu;
   std::optional<GazeObservation> gaze;
+  // Device faults (devices/fault_monitor.hpp): hold the FSM and the head; a PTU fault this tick.
+  bool hold = false;
+  bool ptu_fault = false;
 };
 
 class Behaviour;
@@ -43,6 +47,10 @@ class Session {
 
   // The behaviour shell the loop runs after reading (none: the session only records).
   void attach(Behaviour* behaviour) { behaviour_ = behaviour; }
+  // The devices whose health the loop watches (null = not configured), at set-up.
+  void watch(const std::array<const DeviceHealth*, kWatchedDevices>& health,
+             FaultMonitorParams params);
+  const FaultMonitor* faults() const { return faults_ ? &*faults_ : nullptr; }
   void read(Nanos now);
   void update(Nanos now);
   void write(Nanos now);
@@ -63,6 +71,9 @@ class Session {
   WorldSnapshot world_;
   Behaviour* behaviour_ = nullptr;
   bool done_ = false;
+  std::array<const DeviceHealth*, kWatchedDevices> health_{};
+  std::optional<FaultMonitor> faults_;
+  std::array<HealthSnapshot, kWatchedDevices> snapshots_{};
   // Scratch values the latest-value boxes are read into (no allocation in the tick).
   BodySet bodies_;
   HeadObservation head_;

@@ -15,6 +15,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "eyecontact/core/clock.hpp"
+#include "eyecontact/devices/device_health.hpp"
 
 namespace eyecontact::vision {
 
@@ -63,6 +64,10 @@ class CameraCapture {
   bool finished() const { return finished_; }
   const CaptureStats& stats() const { return stats_; }
   CaptureKind kind() const { return kind_; }
+  // Up from a delivered frame; down when the device cannot be opened (open_failed) or stops
+  // delivering (unplugged when its node is gone, else silent). A file or sequence that has
+  // ended is not a fault.
+  const DeviceHealth& health() const { return health_; }
 
  private:
   bool open();
@@ -72,6 +77,7 @@ class CameraCapture {
   CaptureKind kind_;
   cv::VideoCapture cap_;
   CaptureStats stats_;
+  DeviceHealth health_;
   bool finished_ = false;
   bool ever_opened_ = false;
   Nanos next_open_{0};

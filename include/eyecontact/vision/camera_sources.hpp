@@ -26,6 +26,7 @@ class CameraHeadSource final : public HeadSource {
   // no head). False when no frame came.
   bool read(HeadObservation& out, std::chrono::milliseconds timeout) override;
   const CaptureStats& capture_stats() const { return capture_.stats(); }
+  const DeviceHealth& health() const { return capture_.health(); }
   bool finished() const { return capture_.finished(); }
   // The last frame's details (faces, ROI), for logs and debugging.
   const HeadFrame& last() const { return last_; }
@@ -48,6 +49,7 @@ class ForeheadFdm {
   // Opens the camera now (CameraCapture::connect), for a start-up check.
   bool connect() { return capture_.connect(); }
   const CaptureStats& capture_stats() const { return capture_.stats(); }
+  const DeviceHealth& health() const { return capture_.health(); }
   bool finished() const { return capture_.finished(); }
   const std::string& device() const { return camera_config_.device; }
 

@@ -61,6 +61,8 @@ class ForeheadGazeSource {
 
   Stats stats() const;
   const std::string& device() const { return fdm_.device(); }
+  // The forehead camera's health (written by the fdm thread, read by the loop).
+  const DeviceHealth& health() const { return fdm_.health(); }
   bool finished() const { return finished_.load(std::memory_order_relaxed); }
 
  private:

@@ -135,6 +135,7 @@ bool PtuDriver::write_bytes(std::string_view bytes) {
   capture('>', bytes);
   if (!link_->is_open() || !link_->write(bytes, options_.reply_timeout)) {
     last_error_ = link_->error();
+    link_fault_ = link_->present() ? DeviceFault::kIoError : DeviceFault::kUnplugged;
     return false;
   }
   return true;
@@ -158,6 +159,9 @@ bool PtuDriver::read_some(milliseconds timeout) {
     case serial::ReadStatus::kClosed:
     case serial::ReadStatus::kError:
       last_error_ = link_->error().empty() ? std::string("device closed") : link_->error();
+      link_fault_ = r.status == serial::ReadStatus::kClosed || !link_->present()
+                        ? DeviceFault::kUnplugged
+                        : DeviceFault::kIoError;
       return false;
   }
   for (Reply& reply : replies) {
@@ -185,6 +189,7 @@ void PtuDriver::handle_async(const Reply& r) {
     case ReplyKind::kUnsolicited:
       // Part C #13: banner lines, mode text, junk: counted and ignored.
       ++stats_.garbage_lines;
+      if (connected_) health_.garbage();
       log()->debug("PTU sent a non-reply line, ignored: '{}'", escape(r.text));
       break;
     default:
@@ -227,6 +232,7 @@ PtuDriver::Exchange PtuDriver::exchange(const std::vector<Request>& requests) {
   if (!pending_.empty()) {
     // A reply nobody asked for: the dialogue is out of step.
     ++stats_.mismatches;
+    if (connected_) health_.garbage();
     pending_.clear();
   }
   tx_.clear();
@@ -279,6 +285,7 @@ PtuDriver::Exchange PtuDriver::exchange(const std::vector<Request>& requests) {
                             : r.text.empty();
     if (!fits) {
       ++stats_.mismatches;
+      if (connected_) health_.garbage();
       ex.outcome = Outcome::kMismatch;
     }
   }
@@ -298,7 +305,8 @@ PtuDriver::Exchange PtuDriver::exchange_with_retry(const std::vector<Request>& r
   if (ex.outcome == Outcome::kLinkLost) {
     lose_link(last_error_);
   } else if (consecutive_timeouts_ >= options_.max_consecutive_timeouts) {
-    lose_link(fmt::format("no reply to {} requests in a row", consecutive_timeouts_));
+    lose_link(fmt::format("no reply to {} requests in a row", consecutive_timeouts_),
+              DeviceFault::kSilent);
   }
   return ex;
 }
@@ -383,7 +391,8 @@ bool PtuDriver::read_position(bool retry) {
                      ex.replies[1].text.find(' ') != std::string::npos)) {
     // Echoed or verbose replies: the unit is back in its factory state (B3), i.e. it was power
     // cycled or reset behind our back, and its limits may have changed (D46-16). Start over.
-    lose_link("the unit lost its settings (echo/verbose replies): power cycle or reset?");
+    lose_link("the unit lost its settings (echo/verbose replies): power cycle or reset?",
+              DeviceFault::kLostSettings);
     return false;
   }
   const Nanos now = clock_.now();
@@ -421,13 +430,16 @@ bool PtuDriver::read_position(bool retry) {
 }
 
 bool PtuDriver::bring_up_once() {
+  if (stats_.connect_attempts == 0) first_attempt_ = clock_.now();
   ++stats_.connect_attempts;
+  bring_up_fault_ = DeviceFault::kOpenFailed;
   if (!link_->is_open()) {
     if (!link_->open()) {
       last_error_ = link_->error();
       return false;
     }
   }
+  bring_up_fault_ = DeviceFault::kSilent;  // open, but no proper answer (yet)
   parser_.reset();
   pending_.clear();
   consecutive_timeouts_ = 0;
@@ -468,6 +480,7 @@ bool PtuDriver::bring_up_once() {
     return false;
   }
   connected_ = true;
+  health_.up();
   echo_lines_at_up_ = parser_.counters().echo_lines;
   pan_target_pos_ = pan_pos_;
   tilt_target_pos_ = tilt_pos_;
@@ -500,6 +513,7 @@ bool PtuDriver::start() {
     sleep_for(options_.startup_retry);
   }
   link_->close();
+  health_.down(bring_up_fault_);
   log()->error("PTU on {} did not come up within {:.0f} s ({}); will keep trying",
                link_->describe(), to_seconds(options_.startup_timeout),
                last_error_.empty() ? "no proper answer" : last_error_);
@@ -507,11 +521,12 @@ bool PtuDriver::start() {
   return false;
 }
 
-void PtuDriver::lose_link(std::string_view why) {
+void PtuDriver::lose_link(std::string_view why, DeviceFault fault) {
   link_->close();
   parser_.reset();
   pending_.clear();
   if (!connected_) return;
+  health_.down(fault);
   connected_ = false;
   state_.connected = false;
   state_.moving = false;
@@ -528,6 +543,16 @@ void PtuDriver::try_reconnect() {
       ++stats_.reconnects;
       stats_.last_reconnect_duration = clock_.now() - lost_at_;
       log()->info("PTU reconnected after {:.2f} s", to_seconds(stats_.last_reconnect_duration));
+      // The unit kept its power while the line was gone and may still be moving toward the
+      // last target: stop it; the loop decides where the head goes next.
+      const Exchange ex = exchange({{Op::kHalt, {}}});
+      if (ex.outcome == Outcome::kOk) {
+        target_pending_ = false;
+        pan_target_pos_ = pan_pos_;
+        tilt_target_pos_ = tilt_pos_;
+      } else {
+        resync();
+      }
     }
     ever_connected_ = true;
     backoff_ = options_.reconnect_backoff_initial;
@@ -535,6 +560,11 @@ void PtuDriver::try_reconnect() {
   }
   // Close so the next attempt reopens the path (a replugged adapter is a new device).
   link_->close();
+  // A fault (counted once): after a link loss, a unit that is absent, or one that has not come
+  // up within the start-up timeout. A unit still homing at start-up is only coming up.
+  if (ever_connected_ || bring_up_fault_ == DeviceFault::kOpenFailed ||
+      clock_.now() - first_attempt_ >= options_.startup_timeout)
+    health_.down(bring_up_fault_);
   backoff_ = std::min(backoff_ * 2, options_.reconnect_backoff_max);
   next_reconnect_ = clock_.now() + backoff_;
 }
@@ -576,6 +606,7 @@ bool PtuDriver::poll(PtuState& out, milliseconds timeout) {
     }
     if (!pending_.empty()) {
       ++stats_.mismatches;  // a reply without a question: late, or the unit talks on its own
+      health_.garbage();
       pending_.clear();
     }
   }

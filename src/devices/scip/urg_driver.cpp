@@ -381,11 +381,13 @@ bool UrgDriver::probe_mode() {
 bool UrgDriver::start_up() {
   parser_.reset();
   rx_begin_ = rx_end_ = 0;
+  connect_fault_ = DeviceFault::kOpenFailed;
   if (!link_->open()) {
     ++stats_.open_failures;
     set_error(link_->error());
     return false;
   }
+  connect_fault_ = DeviceFault::kSilent;  // opened, but no usable answer (yet)
   if (!probe_mode()) return false;
 
   // PP: what the sensor says about itself is what we use (STYLE: no hard-coding).
@@ -469,12 +471,15 @@ bool UrgDriver::connect() {
     last_scan_time_ = now;
     backoff_armed_ = true;
     last_logged_error_.clear();
+    garbage_noted_ = garbage_total();  // what start-up threw away is not stream garbage
+    bad_status_at_last_scan_ = stats_.dropped_bad_status;
     set_error({});
     set_state(State::kStreaming, fmt::format("{} {}, {}", params_ ? params_->model : "?",
                                              version_ ? version_->serial : "?", stream_echo_));
     return true;
   }
   ++stats_.connect_failures;
+  health_.down(connect_fault_);
   link_->close();
   next_attempt_ = now + backoff_;
   backoff_ = std::min(backoff_ * 2, config_.backoff_max);
@@ -490,7 +495,20 @@ bool UrgDriver::connect() {
   return false;
 }
 
-void UrgDriver::disconnect(std::string_view why, bool count_reconnect) {
+std::uint64_t UrgDriver::garbage_total() const {
+  const ReplyParser::Stats& p = parser_.stats();
+  return stats_.dropped_bad_sum + stats_.dropped_bad_status + stats_.dropped_malformed +
+         stats_.unexpected_replies + p.garbage_lines + p.overlong_lines + p.overlong_replies;
+}
+
+void UrgDriver::note_garbage() {
+  const std::uint64_t total = garbage_total();
+  if (total > garbage_noted_ && state_ == State::kStreaming) health_.garbage(total - garbage_noted_);
+  garbage_noted_ = total;
+}
+
+void UrgDriver::disconnect(std::string_view why, bool count_reconnect, DeviceFault fault) {
+  health_.down(fault);
   link_->close();
   parser_.reset();
   rx_begin_ = rx_end_ = 0;
@@ -558,6 +576,8 @@ bool UrgDriver::handle_stream_reply(LaserScan& out) {
     backoff_ = config_.backoff_initial;  // this connection works: the next loss retries quickly
     backoff_armed_ = false;
   }
+  bad_status_at_last_scan_ = stats_.dropped_bad_status;
+  health_.up();
   return true;
 }
 
@@ -580,7 +600,9 @@ bool UrgDriver::read(LaserScan& out, milliseconds timeout) {
       continue;
     }
     while (next_reply()) {
-      if (handle_stream_reply(out)) {
+      const bool got = handle_stream_reply(out);
+      note_garbage();
+      if (got) {
         publish_stats();
         return true;
       }
@@ -588,8 +610,10 @@ bool UrgDriver::read(LaserScan& out, milliseconds timeout) {
     now = clock_.now();
     if (now - last_scan_time_ > config_.silence_timeout) {
       ++stats_.silences;
+      // A sensor answering with a hardware error (50..97) only is broken, not silent.
+      const bool broken = stats_.dropped_bad_status > bad_status_at_last_scan_;
       disconnect(fmt::format("no scan for {:.1f} s", to_seconds(now - last_scan_time_)),
-                 config_.reconnect);
+                 config_.reconnect, broken ? DeviceFault::kHardware : DeviceFault::kSilent);
       continue;
     }
     // read(…, 0 ms) polls: one look at what the link holds now, without waiting (lockstep).
@@ -605,7 +629,9 @@ bool UrgDriver::read(LaserScan& out, milliseconds timeout) {
     const auto st = pump(poll_now ? milliseconds(0) : std::max(ceil_ms(wait), milliseconds(1)));
     if (st == serial::ReadStatus::kClosed || st == serial::ReadStatus::kError) {
       disconnect(link_->error().empty() ? "device went away" : link_->error(),
-                 config_.reconnect);
+                 config_.reconnect,
+                 st == serial::ReadStatus::kClosed || !link_->present() ? DeviceFault::kUnplugged
+                                                                         : DeviceFault::kIoError);
     }
   }
 }

@@ -7,6 +7,7 @@
 
 #include <fcntl.h>
 #include <termios.h>
+#include <unistd.h>
 
 #include <optional>
 
@@ -125,6 +126,7 @@ class SerialLink final : public Link {
 
   const std::string& error() const override { return error_; }
   std::string describe() const override { return fmt::format("serial {} @{}", path_, baud_); }
+  bool present() const override { return ::access(path_.c_str(), F_OK) == 0; }
 
  private:
   std::string path_;

@@ -27,6 +27,7 @@
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/observations.hpp"
+#include "eyecontact/devices/device_health.hpp"
 #include "eyecontact/devices/pan_tilt.hpp"
 #include "eyecontact/devices/ptu/conversions.hpp"
 #include "eyecontact/devices/ptu/host_codec.hpp"
@@ -122,6 +123,9 @@ class PtuDriver final : public PanTiltUnit {
   const PtuDriverStats& stats() const { return stats_; }
   const PtuState& state() const { return state_; }
   const std::string& last_error() const { return last_error_; }
+  // Up while connected; down (unplugged, io_error, open_failed, silent, lost_settings) from a
+  // link loss or a failed bring-up to the next bring-up; garbage = non-reply lines and resyncs.
+  const DeviceHealth& health() const { return health_; }
 
  private:
   struct Request {
@@ -146,7 +150,8 @@ class PtuDriver final : public PanTiltUnit {
   bool bring_up_once();
   bool query_unit(PtuUnitInfo& info);
   bool read_position(bool retry);
-  void lose_link(std::string_view why);
+  void lose_link(std::string_view why, DeviceFault fault);
+  void lose_link(std::string_view why) { lose_link(why, link_fault_); }
   void try_reconnect();
 
   void move_to(double pan_rad, double tilt_rad, double speed_rad_s, std::uint32_t seq,
@@ -175,6 +180,7 @@ class PtuDriver final : public PanTiltUnit {
   bool ever_connected_ = false;
   int consecutive_timeouts_ = 0;
   Nanos lost_at_{0};
+  Nanos first_attempt_{0};
   Nanos next_reconnect_{0};
   Nanos backoff_{0};
   Nanos next_feedback_{0};
@@ -192,6 +198,9 @@ class PtuDriver final : public PanTiltUnit {
 
   std::FILE* capture_ = nullptr;
   std::string capture_rx_line_;
+  DeviceHealth health_;
+  DeviceFault link_fault_ = DeviceFault::kIoError;     // why the link was lost, for lose_link
+  DeviceFault bring_up_fault_ = DeviceFault::kSilent;  // why the last bring-up failed
 };
 
 }  // namespace eyecontact::ptu

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "eyecontact/core/clock.hpp"
+#include "eyecontact/devices/device_health.hpp"
 #include "eyecontact/devices/laser_source.hpp"
 #include "eyecontact/devices/scip/reply_parser.hpp"
 #include "eyecontact/devices/scip/request.hpp"
@@ -169,6 +170,9 @@ class UrgDriver final : public LaserSource {
   std::string describe() const { return link_->describe(); }
   // Host time when the current reconnect wait ends (for tests/diagnostics).
   Nanos next_attempt() const { return next_attempt_; }
+  // Up from the first scan of a connection; down (unplugged, io_error, open_failed, silent,
+  // hardware_error) until the next; garbage = scans and lines dropped while streaming.
+  const DeviceHealth& health() const { return health_; }
 
  private:
   bool start_up();
@@ -180,7 +184,9 @@ class UrgDriver final : public LaserSource {
   serial::ReadStatus pump(std::chrono::milliseconds timeout);  // one link read into rx_
   bool next_reply();                              // one complete reply from rx_ into parser_
   bool handle_stream_reply(LaserScan& out);
-  void disconnect(std::string_view why, bool count_reconnect);
+  void disconnect(std::string_view why, bool count_reconnect, DeviceFault fault);
+  std::uint64_t garbage_total() const;  // dropped scans + parser garbage, all connections
+  void note_garbage();                  // reports new garbage to health_ while streaming
   void set_state(State s, std::string_view why);
   void set_error(std::string msg);
   void publish_stats();
@@ -213,6 +219,10 @@ class UrgDriver final : public LaserSource {
   int connection_scans_ = 0;
   int last_foreign_ = 0;  // replies await_reply() skipped before returning
   bool closed_ = false;  // close() was called: read() does not reconnect until connect()
+  DeviceHealth health_;
+  std::uint64_t garbage_noted_ = 0;
+  std::uint64_t bad_status_at_last_scan_ = 0;  // status-only answers since: hardware trouble
+  DeviceFault connect_fault_ = DeviceFault::kSilent;  // why the last start-up failed
 
   std::FILE* capture_ = nullptr;
   std::FILE* capture_times_ = nullptr;

@@ -44,6 +44,10 @@ class Link {
   virtual const std::string& error() const = 0;
   // "serial /dev/ttyACM0 @115200" or "tcp 192.168.0.10:10940", for logs.
   virtual std::string describe() const = 0;
+  // Whether the device node is there (false once a USB adapter is unplugged and udev removed
+  // the node): tells a pulled cable from an I/O error after a failed read. Links without a
+  // node (TCP, in-process) are always present.
+  virtual bool present() const { return true; }
 };
 
 // A serial port (termios device or pty slave) driven through Boost.Asio: 8N1, raw, no flow

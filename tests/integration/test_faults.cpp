@@ -1,0 +1,334 @@
+// Fault handling end to end (issue 9): the real eyecontactd in real-time simulation, its drivers
+// talking SCIP 2.0 and PTU-D46 over pseudo-terminals to the emulators, which carry out planned
+// faults (--sim-fault): the device node vanishes and comes back, the device goes silent, the
+// line carries garbage. Each fault must become `fault` records with the right `what`, the
+// daemon keeps ticking, the FSM and the head hold still while the device is out and carry on
+// when it is back (the ladder's waits do not count the held time), the PTU is halted, and no
+// record is lost.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "test_support/events.hpp"
+#include "test_support/process.hpp"
+#include "test_support/temp_dir.hpp"
+
+namespace eyecontact {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+using nlohmann::json;
+using test_support::Process;
+using test_support::read_events;
+
+const std::string kDaemon = EYECONTACTD_PATH;
+
+#ifdef EYECONTACT_SLOW_BUILD
+constexpr double kSlack = 2.0;  // sanitized drivers and models run slower
+#else
+constexpr double kSlack = 1.0;
+#endif
+
+// A participant who never answers (so the ladder runs through the faults), a short
+// observation, no audio or window.
+std::string write_config(const std::string& dir) {
+  const std::string cfg = dir + "/faults.yaml";
+  std::ofstream out(cfg);
+  out << "session: {log_dir: logs, observe_s: 3}\n"
+      << "output:\n  eyes: {display: none}\n  speech: {playback: false}\n"
+      << "sim:\n  homing_s: 0.2\n  situation: OFOV\n  response:\n";
+  for (const char* a : {"ht", "hs", "rt", "blink"})
+    for (const char* f : {"cfov", "npfov", "fpfov", "ofov"}) out << "    " << a << "_" << f << ": 0\n";
+  return cfg;
+}
+
+struct Session {
+  std::shared_ptr<test_support::TempDir> dir;  // kept while the folder is inspected
+  std::vector<json> ev;
+  fs::path folder;
+};
+
+Session run(const std::string& id, double duration_s, const std::vector<std::string>& faults) {
+  auto dir = std::make_shared<test_support::TempDir>();
+  const std::string cfg = write_config(dir->path());
+  std::vector<std::string> args = {"--config", cfg, "--sim", "--condition", "M4", "--seed", "5",
+                                   "--session", id, "--duration", std::to_string(duration_s)};
+  for (const auto& f : faults) {
+    args.push_back("--sim-fault");
+    args.push_back(f);
+  }
+  Process p(kDaemon, args, {}, dir->path());
+  EXPECT_EQ(p.wait_exit(std::chrono::seconds(static_cast<int>(duration_s * 3 + 60))), 0)
+      << p.err();
+  Session s;
+  s.dir = dir;
+  s.folder = fs::path(dir->path()) / "logs" / id;
+  s.ev = read_events(s.folder / "events.jsonl");
+  return s;
+}
+
+std::vector<json> of_type(const Session& s, const std::string& type) {
+  std::vector<json> out;
+  for (const auto& e : s.ev)
+    if (e["type"] == type) out.push_back(e);
+  return out;
+}
+
+// The first record of `type` at or after t matching `pred`.
+template <class Pred>
+std::optional<json> first_after(const Session& s, const std::string& type, double t, Pred pred) {
+  for (const auto& e : s.ev)
+    if (e["type"] == type && e["t"].get<double>() >= t && pred(e)) return e;
+  return std::nullopt;
+}
+
+double sim_fault_time(const Session& s, const std::string& device, const std::string& kind,
+                      const std::string& phase) {
+  for (const auto& e : of_type(s, "sim_fault"))
+    if (e["device"] == device && e["kind"] == kind && e["phase"] == phase) return e["t"];
+  ADD_FAILURE() << "no sim_fault " << device << " " << kind << " " << phase;
+  return 1e9;
+}
+
+// Nothing lost, the loop kept its period, the record ends properly.
+void expect_whole_record(const Session& s, std::uint64_t min_faults) {
+  ASSERT_FALSE(s.ev.empty());
+  const json& end = s.ev.back();
+  ASSERT_EQ(end["type"], "session_end");
+  EXPECT_EQ(end["reason"], "duration");
+  EXPECT_EQ(end["records_lost"], 0);
+  EXPECT_GE(end["faults"].get<std::uint64_t>(), min_faults);
+  for (const auto& ls : of_type(s, "loop_stats")) EXPECT_EQ(ls["records_lost"], 0);
+  // The loop kept ticking through every fault: ticks ≈ duration × 30 Hz.
+  const double t_end = end["t"];
+  EXPECT_GE(end["ticks"].get<double>(), t_end * 30.0 * 0.98);
+}
+
+// The record of a fault and its recovery for `device`: (start, recovered) records after t.
+struct FaultSpan {
+  json down, up;
+};
+std::optional<FaultSpan> fault_span(const Session& s, const std::string& device, double after,
+                                    const std::string& what) {
+  const auto down = first_after(s, "fault", after, [&](const json& e) {
+    return e["device"] == device && e["what"] == what && e["recovered"] == false;
+  });
+  if (!down) return std::nullopt;
+  const auto up = first_after(s, "fault", down->at("t").get<double>(), [&](const json& e) {
+    return e["device"] == device && e["what"] == what && e["recovered"] == true;
+  });
+  if (!up) return std::nullopt;
+  return FaultSpan{*down, *up};
+}
+
+// While held, the FSM starts no action; the holds in the record bracket each fault.
+struct Hold {
+  double start = 0, end = 0;
+};
+std::vector<Hold> holds(const Session& s) {
+  std::vector<Hold> out;
+  for (const auto& e : of_type(s, "hold")) {
+    if (e["phase"] == "start") out.push_back({e["t"].get<double>(), 1e9});
+    if (e["phase"] == "end" && !out.empty()) out.back().end = e["t"].get<double>();
+  }
+  return out;
+}
+
+void expect_no_action_starts_while_held(const Session& s) {
+  for (const Hold& h : holds(s)) {
+    for (const auto& a : of_type(s, "action")) {
+      const double t = a["t"];
+      if (a["phase"] == "start" && a["action"] != "BLINK") {
+        EXPECT_FALSE(t > h.start && t < h.end)
+            << a.dump() << " started during the hold " << h.start << "–" << h.end;
+      }
+    }
+  }
+}
+
+// The head stands still while held: measured pan within 0.5° (after 0.4 s to stop).
+void expect_head_still_while_held(const Session& s) {
+  for (const Hold& h : holds(s)) {
+    double lo = 1e9, hi = -1e9;
+    int n = 0;
+    for (const auto& p : of_type(s, "ptu")) {
+      const double t = p["t"];
+      if (t < h.start + 0.4 || t > h.end) continue;
+      lo = std::min(lo, p["pan_deg"].get<double>());
+      hi = std::max(hi, p["pan_deg"].get<double>());
+      ++n;
+    }
+    if (n >= 2) {
+      EXPECT_LT(hi - lo, 0.5) << "the head moved during the hold " << h.start << "–" << h.end;
+    }
+  }
+}
+
+// The ladder ran to its end (failure: nobody answers) in the right order, so the FSM resumed
+// after every hold.
+void expect_ladder_completed(const Session& s) {
+  const auto ep = of_type(s, "episode");
+  ASSERT_EQ(ep.size(), 1u);
+  EXPECT_EQ(ep[0]["outcome"], "failure");
+  EXPECT_EQ(ep[0]["actions"], json::parse(R"(["HT","HS","RT"])"));
+}
+
+TEST(Faults, PulledLaserCableSilenceAndGarbageAreRecordedHeldAndSurvived) {
+  // Observation ends at 3 s; HT, 4 s wait, HS, 4 s wait, RT, 4 s wait: the faults fall into the
+  // ladder.
+  const Session s = run("laser", 34, {"laser:unplug@6+2", "laser:silence@15+2", "laser:garbage@24+1"});
+  expect_whole_record(s, 5);
+
+  // Unplug: noticed at once (end of file on the line), back within 3 s of the replug (the
+  // USB-powered sensor reboots: SCIP 1.1 probe, PP/VV/II, TM, MD).
+  const double unplug = sim_fault_time(s, "laser", "unplug", "start");
+  const double replug = sim_fault_time(s, "laser", "unplug", "end");
+  const auto u = fault_span(s, "laser", unplug, "unplugged");
+  ASSERT_TRUE(u) << "no unplugged fault/recovery pair";
+  EXPECT_LT(u->down["t"].get<double>() - unplug, 0.5 * kSlack);
+  EXPECT_LT(u->up["t"].get<double>() - replug, 3.0 * kSlack);
+  EXPECT_GT(u->up["t"].get<double>(), replug);
+  EXPECT_NEAR(u->up["down_s"].get<double>(), u->up["t"].get<double>() - u->down["t"].get<double>(), 0.01);
+  std::cout << "laser unplug: noticed after " << u->down["t"].get<double>() - unplug
+            << " s, streaming " << u->up["t"].get<double>() - replug << " s after the replug\n";
+
+  // Silence: noticed after the driver's silence timeout (10 scan periods = 1 s), back within
+  // 3 s of the sensor speaking again.
+  const double quiet = sim_fault_time(s, "laser", "silence", "start");
+  const double speaks = sim_fault_time(s, "laser", "silence", "end");
+  const auto q = fault_span(s, "laser", quiet, "silent");
+  ASSERT_TRUE(q) << "no silent fault/recovery pair";
+  EXPECT_GT(q->down["t"].get<double>() - quiet, 0.9);
+  EXPECT_LT(q->down["t"].get<double>() - quiet, 1.6 * kSlack);
+  EXPECT_LT(q->up["t"].get<double>() - speaks, 3.0 * kSlack);
+  std::cout << "laser silence: noticed after " << q->down["t"].get<double>() - quiet
+            << " s, streaming " << q->up["t"].get<double>() - speaks << " s after it spoke\n";
+
+  // Garbage: counted, recorded (recovered: the driver resynchronised), the laser kept streaming.
+  const double noise = sim_fault_time(s, "laser", "garbage", "start");
+  const auto g = first_after(s, "fault", noise, [](const json& e) {
+    return e["device"] == "laser" && e["what"] == "garbage";
+  });
+  ASSERT_TRUE(g);
+  EXPECT_TRUE(g->at("recovered").get<bool>());
+  EXPECT_GE(g->at("count").get<int>(), 1);
+  EXPECT_LT(g->at("t").get<double>() - noise, 1.0 * kSlack);
+  int scans_in_noise = 0;
+  for (const auto& b : of_type(s, "body"))
+    if (b["t"] > noise && b["t"] < noise + 1.0) ++scans_in_noise;
+  EXPECT_GT(scans_in_noise, 0) << "the good scans between the garbage should still arrive";
+
+  // Bodies again after each recovery: the tracker resumed.
+  for (double t : {u->up["t"].get<double>(), q->up["t"].get<double>()})
+    EXPECT_TRUE(first_after(s, "body", t, [&](const json& e) { return e["t"] < t + 1.0; }))
+        << "no body within 1 s of the recovery at " << t;
+
+  // The FSM held: a hold brackets each fault, no action started while held, the head stood
+  // still, and the ladder resumed to its end.
+  const auto hs = holds(s);
+  ASSERT_GE(hs.size(), 3u);
+  EXPECT_LE(hs[0].start, u->down["t"].get<double>() + 1e-6);
+  EXPECT_GE(hs[0].end, u->up["t"].get<double>() + 0.45);  // fault_settle_s 0.5
+  expect_no_action_starts_while_held(s);
+  expect_head_still_while_held(s);
+  expect_ladder_completed(s);
+}
+
+TEST(Faults, PtuUnplugSilenceAndGarbageHaltTheHeadAndTheLadderWaits) {
+  const Session s = run("ptu", 34, {"ptu:unplug@5+2", "ptu:silence@14+2", "ptu:garbage@23+1"});
+  expect_whole_record(s, 5);
+
+  const double unplug = sim_fault_time(s, "ptu", "unplug", "start");
+  const double replug = sim_fault_time(s, "ptu", "unplug", "end");
+  const auto u = fault_span(s, "ptu", unplug, "unplugged");
+  ASSERT_TRUE(u) << "no unplugged fault/recovery pair";
+  EXPECT_LT(u->down["t"].get<double>() - unplug, 0.8 * kSlack);
+  EXPECT_GT(u->up["t"].get<double>(), replug);
+  EXPECT_LT(u->up["t"].get<double>() - replug, 3.0 * kSlack);
+  std::cout << "ptu unplug: noticed after " << u->down["t"].get<double>() - unplug
+            << " s, up " << u->up["t"].get<double>() - replug << " s after the replug\n";
+
+  // Silence: three reply timeouts in a row (3 × 250 ms, plus the exchange in progress).
+  const double quiet = sim_fault_time(s, "ptu", "silence", "start");
+  const double speaks = sim_fault_time(s, "ptu", "silence", "end");
+  const auto q = fault_span(s, "ptu", quiet, "silent");
+  ASSERT_TRUE(q) << "no silent fault/recovery pair";
+  EXPECT_LT(q->down["t"].get<double>() - quiet, 2.5 * kSlack);
+  EXPECT_LT(q->up["t"].get<double>() - speaks, 3.0 * kSlack);
+  std::cout << "ptu silence: noticed after " << q->down["t"].get<double>() - quiet
+            << " s, up " << q->up["t"].get<double>() - speaks << " s after it spoke\n";
+
+  const double noise = sim_fault_time(s, "ptu", "garbage", "start");
+  const auto g = first_after(s, "fault", noise, [](const json& e) {
+    return e["device"] == "ptu" && e["what"] == "garbage";
+  });
+  ASSERT_TRUE(g);
+  EXPECT_TRUE(g->at("recovered").get<bool>());
+
+  // No position records while the PTU is out, and position feedback again after each recovery.
+  for (const auto& p : of_type(s, "ptu"))
+    EXPECT_FALSE(p["t"] > u->down["t"].get<double>() + 0.1 && p["t"] < u->up["t"].get<double>())
+        << "a ptu record while the PTU was unplugged: " << p.dump();
+  EXPECT_TRUE(first_after(s, "ptu", u->up["t"].get<double>(), [](const json&) { return true; }));
+
+  // The PTU was halted: the driver's `h` after each reconnect, and the loop's halt when the
+  // garbage came over a working line (ptu.log: "<seconds> > h").
+  std::ifstream log(s.folder / "ptu.log");
+  std::string line;
+  int halts = 0;
+  while (std::getline(log, line))
+    if (line.size() > 4 && line.substr(line.find(' ') + 1, 3) == "> h") ++halts;
+  EXPECT_GE(halts, 3) << "reconnect after unplug, after silence, and the garbage";
+
+  const auto hs = holds(s);
+  ASSERT_GE(hs.size(), 3u);
+  expect_no_action_starts_while_held(s);
+  expect_head_still_while_held(s);
+  expect_ladder_completed(s);
+
+  // The waits stood still: between two ladder actions around a hold lies the 4 s response wait
+  // plus at least the held time.
+  std::vector<double> starts;
+  for (const auto& a : of_type(s, "action"))
+    if (a["phase"] == "start" && a["action"] != "AWAY") starts.push_back(a["t"]);
+  ASSERT_EQ(starts.size(), 3u);
+  for (const Hold& h : hs) {
+    for (std::size_t i = 0; i + 1 < starts.size(); ++i) {
+      if (h.start > starts[i] && h.end < starts[i + 1]) {
+        EXPECT_GE(starts[i + 1] - starts[i], 4.0 + (h.end - h.start) - 0.1)
+            << "the hold " << h.start << "–" << h.end << " was counted as waiting";
+      }
+    }
+  }
+}
+
+TEST(Faults, PlannedFaultsAreCheckedOnTheCommandLine) {
+  for (const char* bad : {"laser:unplug", "camera:unplug@3", "laser:melt@3", "ptu:silence@-1",
+                          "ptu:silence@5+0", "laser:unplug@x"}) {
+    Process p(kDaemon, {"--sim", "--sim-fault", bad});
+    EXPECT_EQ(p.wait_exit(20s), 2) << bad;
+    EXPECT_NE(p.err().find("--sim-fault"), std::string::npos) << bad << ": " << p.err();
+  }
+  Process overlap(kDaemon, {"--sim", "--sim-fault", "ptu:unplug@5+3", "--sim-fault", "ptu:silence@6"});
+  EXPECT_EQ(overlap.wait_exit(20s), 2);
+  EXPECT_NE(overlap.err().find("overlap"), std::string::npos) << overlap.err();
+  Process fast(kDaemon, {"--sim", "--fast", "--sim-fault", "ptu:unplug@5+3"});
+  EXPECT_EQ(fast.wait_exit(20s), 2) << "planned faults need real time (the emulators' ptys)";
+  Process robot(kDaemon, {"--sim-fault", "ptu:unplug@5+3"});
+  EXPECT_EQ(robot.wait_exit(20s), 2) << "planned faults need --sim";
+}
+
+}  // namespace
+}  // namespace eyecontact
