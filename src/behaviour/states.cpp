@@ -16,6 +16,7 @@ std::string_view Observe::tick(EcContext& ctx) {
 // SPEC "Situation recognition": UNKNOWN starts no action. A situation whose ladder is empty
 // (a situation-adaptive method may choose not to act there) keeps waiting.
 std::string_view WaitSituation::tick(EcContext& ctx) {
+  if (ctx.in.hold) return {};  // a device is out: no episode starts (reached from OBSERVE)
   if (ctx.in.situation == Situation::UNKNOWN || !ctx.in.target_present) return {};
   if (ctx.method.ladder(ctx.in.situation).empty()) return {};
   ctx.begin_episode();

@@ -96,24 +96,59 @@ class ParticleFilterStage final : public Stage {
 
 class CameraCaptureStage final : public Stage {
  public:
-  CameraCaptureStage(Channels& ch, HeadSource* src, const std::chrono::milliseconds& wait)
-      : ch_(ch), src_(src), wait_(wait) {}
+  CameraCaptureStage(Channels& ch, HeadSource* src, const std::chrono::milliseconds& wait,
+                     RecordSink* records, Nanos origin)
+      : ch_(ch), src_(src), wait_(wait), records_(records), origin_(origin) {}
   std::string_view name() const override { return "camera-capture"; }
   Doorbell& bell() override { return ch_.idle_bell; }
-  std::size_t step(Nanos) override {
+  std::size_t step(Nanos now) override {
     if (!src_) return 0;
     if (!src_->read(head_, wait_)) return 0;
     ch_.heads.publish(head_);
     ch_.heads_to_srm.try_push(head_);
     ch_.srm_bell.ring();
+    write_record(now);
     return 1;
   }
 
  private:
+  // `head` (SPEC): the HDTM's observation in the room frame, on each change of visibility and
+  // otherwise at most every kHeadRecordInterval (the camera's 30 Hz would triple the record).
+  static constexpr Nanos kHeadRecordInterval = std::chrono::milliseconds(100);
+  void write_record(Nanos now) {
+    if (!records_) return;
+    const Nanos stamp = head_.stamp.count() != 0 ? head_.stamp : now;
+    if (have_last_ && head_.visible == last_visible_ && stamp - last_record_ < kHeadRecordInterval)
+      return;
+    have_last_ = true;
+    last_visible_ = head_.visible;
+    last_record_ = stamp;
+    Record r(to_seconds(stamp - origin_), "head");
+    r.field("visible", head_.visible);
+    if (head_.visible) {
+      r.field("yaw_deg", rad_to_deg(head_.yaw_rad), 1)
+          .field("pitch_deg", rad_to_deg(head_.pitch_rad), 1)
+          .field("roll_deg", rad_to_deg(head_.roll_rad), 1)
+          .field("x", head_.x_m, 3)
+          .field("y", head_.y_m, 3)
+          .field("z", head_.z_m, 3);
+    } else {
+      r.null_field("yaw_deg").null_field("pitch_deg").null_field("roll_deg").null_field("x")
+          .null_field("y").null_field("z");
+    }
+    r.field("confidence", head_.confidence, 3);
+    records_->submit(r);
+  }
+
   Channels& ch_;
   HeadSource* src_;
   const std::chrono::milliseconds& wait_;
+  RecordSink* records_;
+  Nanos origin_;
   HeadObservation head_;
+  bool have_last_ = false;
+  bool last_visible_ = false;
+  Nanos last_record_{0};
 };
 
 class SrmStage final : public Stage {
@@ -243,7 +278,8 @@ Pipeline::Pipeline(const QueueConfig& queues, Components components, const Clock
     : channels_(queues), components_(components), clock_(clock) {
   // Data-flow order: sources first, so that lockstep mode moves a scan through in one tick.
   stages_[0] = std::make_unique<LaserCaptureStage>(channels_, components_.laser, source_wait_);
-  stages_[1] = std::make_unique<CameraCaptureStage>(channels_, components_.head, source_wait_);
+  stages_[1] = std::make_unique<CameraCaptureStage>(channels_, components_.head, source_wait_,
+                                                    records, origin);
   stages_[2] = std::make_unique<ParticleFilterStage>(channels_, components_.body_tracker, records,
                                                      origin);
   stages_[3] = std::make_unique<SrmStage>(channels_, components_.srm, records, origin, frame);

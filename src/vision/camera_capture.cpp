@@ -9,10 +9,16 @@
 
 namespace eyecontact::vision {
 
+namespace {
+constexpr std::chrono::milliseconds kStreamTimeout{2000};
+}  // namespace
+
 CaptureKind capture_kind(const std::string& device) {
   if (!device.empty() && device.find_first_not_of("0123456789") == std::string::npos)
     return CaptureKind::kDevice;
   if (device.rfind("/dev/", 0) == 0) return CaptureKind::kDevice;
+  for (const char* scheme : {"http://", "https://", "rtsp://", "tcp://", "udp://"})
+    if (device.rfind(scheme, 0) == 0) return CaptureKind::kStream;
   if (device.find('%') != std::string::npos) return CaptureKind::kSequence;
   return CaptureKind::kFile;
 }
@@ -37,6 +43,12 @@ bool CameraCapture::open() {
         cap_.set(cv::CAP_PROP_FPS, options_.fps);
         cap_.set(cv::CAP_PROP_BUFFERSIZE, 1);  // the newest frame, not a queue of old ones
       }
+    } else if (kind_ == CaptureKind::kStream) {
+      // A camera that vanished must not block the thread for FFmpeg's default 30 s.
+      const int timeout_ms = static_cast<int>(kStreamTimeout.count());
+      ok = cap_.open(options_.device, cv::CAP_FFMPEG,
+                     {cv::CAP_PROP_OPEN_TIMEOUT_MSEC, timeout_ms, cv::CAP_PROP_READ_TIMEOUT_MSEC,
+                      timeout_ms});
     } else {
       ok = cap_.open(options_.device,
                      kind_ == CaptureKind::kSequence ? cv::CAP_IMAGES : cv::CAP_ANY);
@@ -92,7 +104,7 @@ bool CameraCapture::read(CapturedFrame& out, std::chrono::milliseconds timeout) 
       return false;
     }
   }
-  if (kind_ != CaptureKind::kDevice) {
+  if (!live()) {
     if (!paced_) {
       file_start_ = clock_.now();
       paced_ = true;
@@ -114,7 +126,7 @@ bool CameraCapture::read(CapturedFrame& out, std::chrono::milliseconds timeout) 
     ok = false;
   }
   if (!ok) {
-    if (kind_ != CaptureKind::kDevice) {
+    if (!live()) {
       finished_ = true;  // end of the file or sequence
       logging::get("camera")->info("camera {}: end after {} frames", options_.device,
                                    stats_.frames);
@@ -132,7 +144,7 @@ bool CameraCapture::read(CapturedFrame& out, std::chrono::milliseconds timeout) 
   }
   if (last_stamp_.count() >= 0) {
     const double dt = to_seconds(out.stamp - last_stamp_);
-    if (kind_ == CaptureKind::kDevice && dt > 1.5 / options_.fps)
+    if (live() && dt > 1.5 / options_.fps)
       stats_.dropped += static_cast<std::uint64_t>(std::max(0.0, std::round(dt * options_.fps) - 1.0));
     if (dt > 0.0) {
       period_ema_s_ = period_ema_s_ > 0.0 ? period_ema_s_ + 0.1 * (dt - period_ema_s_) : dt;

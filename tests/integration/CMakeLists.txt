@@ -1,5 +1,5 @@
 # Integration tests run the real executables (and, for devices, real pseudo-terminals).
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 eyecontact_test(test_daemon
   SOURCES test_daemon.cpp
   DEPENDS nlohmann_json::nlohmann_json ${OpenCV_LIBS}
@@ -27,7 +27,7 @@ add_dependencies(test_ops eyecontactd)
 # Fault handling end to end (issue 9): planned faults on the emulators of a real-time session.
 eyecontact_test(test_faults
   SOURCES test_faults.cpp
-  DEPENDS nlohmann_json::nlohmann_json
+  DEPENDS nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   LABELS threaded integration
   TIMEOUT 400)
 target_compile_definitions(test_faults PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")
@@ -35,6 +35,16 @@ if(EYECONTACT_SANITIZE)
   target_compile_definitions(test_faults PRIVATE EYECONTACT_SLOW_BUILD=1)
 endif()
 add_dependencies(test_faults eyecontactd)
+
+# Soak (issue 9): 2 minutes of real-time simulation with faults, watched from outside; bounds on
+# memory growth, overruns, the longest period and lost records (tools/soak). Not under the
+# sanitizers: their memory and speed are not the daemon's.
+if(NOT EYECONTACT_SANITIZE)
+  add_test(NAME soak_short
+    COMMAND ${PROJECT_SOURCE_DIR}/tools/soak --bin $<TARGET_FILE_DIR:eyecontactd> --minutes 2
+            --faults --sample-s 2)
+  set_tests_properties(soak_short PROPERTIES LABELS "soak;integration" TIMEOUT 400)
+endif()
 
 # The systemd unit, checked by systemd's own tools (skipped where systemd-analyze is missing).
 find_program(SYSTEMD_ANALYZE systemd-analyze)

@@ -18,9 +18,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "test_support/events.hpp"
+#include "test_support/mjpeg_server.hpp"
 #include "test_support/process.hpp"
 #include "test_support/temp_dir.hpp"
 
@@ -113,7 +115,7 @@ void expect_whole_record(const Session& s, std::uint64_t min_faults) {
   for (const auto& ls : of_type(s, "loop_stats")) EXPECT_EQ(ls["records_lost"], 0);
   // The loop kept ticking through every fault: ticks ≈ duration × 30 Hz.
   const double t_end = end["t"];
-  EXPECT_GE(end["ticks"].get<double>(), t_end * 30.0 * 0.98);
+  EXPECT_GE(end["ticks"].get<double>(), t_end * 30.0 * (kSlack > 1.0 ? 0.9 : 0.98));
 }
 
 // The record of a fault and its recovery for `device`: (start, recovered) records after t.
@@ -312,6 +314,45 @@ TEST(Faults, PtuUnplugSilenceAndGarbageHaltTheHeadAndTheLadderWaits) {
       }
     }
   }
+}
+
+TEST(Faults, AVanishedCameraIsAFaultRecordAndTheDaemonCarriesOn) {
+  // The robot's daemon (not --sim) with its person camera on a network stream that goes away
+  // for 3 s; laser and PTU disabled, no forehead camera.
+  const unsigned short port = test_support::free_port();
+  test_support::MjpegServer camera(port);
+  ASSERT_TRUE(camera.start());
+  test_support::TempDir dir;
+  const std::string cfg = dir.path() + "/robot.yaml";
+  std::ofstream(cfg) << "session: {log_dir: logs, observe_s: 2}\n"
+                     << "vision: {fdm: {device: none}}\n"
+                     << "output:\n  eyes: {display: none}\n  speech: {playback: false}\n";
+  const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/video.mjpg";
+  Process p(kDaemon, {"--config", cfg, "--laser-port", "none", "--ptu-port", "none", "--camera",
+                      url, "--duration", "14", "--session", "cam"},
+            {}, dir.path());
+  std::this_thread::sleep_for(5s);
+  camera.stop();
+  std::this_thread::sleep_for(3s);
+  ASSERT_TRUE(camera.start()) << camera.error();
+  ASSERT_EQ(p.wait_exit(90s), 0) << p.err();
+  Session s;
+  s.folder = fs::path(dir.path()) / "logs" / "cam";
+  s.ev = read_events(s.folder / "events.jsonl");
+  expect_whole_record(s, 2);
+  const auto c = fault_span(s, "camera", 0.0, "silent");
+  ASSERT_TRUE(c) << "no camera fault/recovery pair";
+  const double down_for = c->up["down_s"];
+  EXPECT_GT(down_for, 2.0);
+  EXPECT_LT(down_for, 3.0 + 3.0 * kSlack);
+  const auto hs = holds(s);
+  ASSERT_GE(hs.size(), 1u);
+  EXPECT_LE(hs[0].start, c->down["t"].get<double>() + 1e-6);
+  EXPECT_GE(hs[0].end, c->up["t"].get<double>());
+  // Head observations (not visible: the image has no face) before and after the outage.
+  EXPECT_TRUE(first_after(s, "head", c->up["t"].get<double>(), [](const json&) { return true; }))
+      << "no head record after the camera came back";
+  std::cout << "camera: out for " << down_for << " s (3 s without the server)\n";
 }
 
 TEST(Faults, PlannedFaultsAreCheckedOnTheCommandLine) {

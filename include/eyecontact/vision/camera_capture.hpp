@@ -1,5 +1,6 @@
 #pragma once
-// Camera capture on cv::VideoCapture: a V4L2 device (/dev/videoN or an index), a video file, or
+// Camera capture on cv::VideoCapture: a V4L2 device (/dev/videoN or an index), a network camera's
+// stream (an IP camera's MJPEG over HTTP, RTSP; through FFmpeg, with open/read timeouts), a video file, or
 // an image sequence (a printf pattern such as frames/%04d.png). Frames are stamped with the
 // Clock when grab() returns. Live devices: frames missing by their stamps (a gap of more than
 // 1.5 periods) are counted as dropped; a device that stops delivering is closed and reopened
@@ -43,8 +44,12 @@ struct CaptureStats {
   bool connected = false;
 };
 
-enum class CaptureKind { kDevice, kFile, kSequence };
-// What a device string names: a digit string or /dev/… is a device, a '%' pattern a sequence.
+enum class CaptureKind { kDevice, kStream, kFile, kSequence };
+// What a device string names: a digit string or /dev/… is a device, a URL (http://, https://,
+// rtsp://, tcp://, udp://) a network camera's stream, a '%' pattern a sequence, anything else a
+// video file. Devices and streams are live: they are not paced, never "end", and are reopened
+// when they stop delivering.
+CaptureKind capture_kind(const std::string& device);
 CaptureKind capture_kind(const std::string& device);
 
 class CameraCapture {
@@ -71,6 +76,7 @@ class CameraCapture {
 
  private:
   bool open();
+  bool live() const { return kind_ == CaptureKind::kDevice || kind_ == CaptureKind::kStream; }
 
   CaptureOptions options_;
   Clock& clock_;

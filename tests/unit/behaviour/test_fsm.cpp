@@ -445,3 +445,91 @@ methods:
 
 }  // namespace
 }  // namespace eyecontact
+
+namespace eyecontact {
+namespace {
+
+// Device faults (issue 9): FsmInput::hold freezes the states from WAIT_SITUATION on; their timers
+// stand still and carry on afterwards.
+TEST(FsmHold, TheResponseWaitDoesNotCountTheHeldTime) {
+  Sim plain("M4", Script{});
+  plain.run_until_done();
+  const double hs_plain = plain.t_of("action", "action", "HS");  // 60.5 + 4 = 64.5
+  EXPECT_DOUBLE_EQ(hs_plain, 64.5);
+
+  Sim held("M4", Script{});
+  held.run_for(61s);  // in the wait after HT (HT done at 60.5)
+  held.in_.hold = true;
+  const std::size_t records_before = held.records().size();
+  const std::size_t commands_before = held.commands.size();
+  held.run_for(2500ms);
+  EXPECT_TRUE(held.fsm().holding());
+  EXPECT_EQ(held.fsm().state(), states::kWaitResponse);
+  EXPECT_EQ(held.records().size(), records_before) << "a held FSM writes no state or action";
+  EXPECT_EQ(held.commands.size(), commands_before) << "a held FSM commands nothing";
+  held.in_.hold = false;
+  held.run_until_done();
+  EXPECT_FALSE(held.fsm().holding());
+  EXPECT_DOUBLE_EQ(held.t_of("action", "action", "HS"), hs_plain + 2.5);
+  EXPECT_EQ(held.episode()["actions"], plain.episode()["actions"]);
+}
+
+TEST(FsmHold, AnActionTimeoutDoesNotCountTheHeldTime) {
+  // RT's speech never completes: it ends on the 5 s action timeout, held or not.
+  FsmParams p;
+  Script never_speaks;
+  never_speaks.speech = 1000s;
+  never_speaks.situation = Situation::OFOV;
+  Sim sim("M4", never_speaks, p);
+  sim.run_until_done();
+  const double rt_start = sim.t_of("action", "action", "RT");
+  double rt_end = -1;
+  for (const json& j : sim.records("action"))
+    if (j["action"] == "RT" && j["phase"] == "end") rt_end = j["t"];
+  EXPECT_NEAR(rt_end - rt_start, 5.0, 1e-9);
+
+  Sim held("M4", never_speaks, p);
+  held.run_for(from_seconds(rt_start + 1.0));
+  held.in_.hold = true;
+  held.run_for(3s);
+  held.in_.hold = false;
+  held.run_until_done();
+  double held_end = -1;
+  for (const json& j : held.records("action"))
+    if (j["action"] == "RT" && j["phase"] == "end") held_end = j["t"];
+  EXPECT_NEAR(held_end - rt_start, 8.0, 0.011);
+  for (const json& j : held.records("action")) {
+    if (j["action"] == "RT" && j["phase"] == "end") {
+      EXPECT_EQ(j["reason"], "timeout");
+    }
+  }
+}
+
+TEST(FsmHold, ObservationIsNotHeld) {
+  // The silent observation moves nothing; a device coming up at the start must not delay it.
+  Sim sim("M1", Script{.respond_to = HT});
+  sim.in_.hold = true;
+  sim.run_for(61s);
+  EXPECT_DOUBLE_EQ(sim.t_of("state", "to", "WAIT_SITUATION"), 60.0);
+  EXPECT_TRUE(sim.fsm().holding());
+  EXPECT_TRUE(sim.records("action").empty()) << "held in WAIT_SITUATION: no action yet";
+  sim.in_.hold = false;
+  sim.run_until_done();
+  EXPECT_DOUBLE_EQ(sim.t_of("action", "action", "HT"), 61.0);
+  EXPECT_EQ(sim.episode()["outcome"], "success");
+}
+
+TEST(FsmHold, TheLatencyDoesNotCountTheHeldTime) {
+  Sim sim("M1", Script{.respond_to = HT, .latency = 3000ms});
+  sim.run_for(60200ms);  // HT running (done at 60.5)
+  sim.in_.hold = true;
+  sim.run_for(1s);
+  sim.in_.hold = false;
+  sim.run_until_done();
+  // The crossing came at 63.0 s, 3 s after HT's start; the latency counts only the time the
+  // FSM was not held: 3 − 1 = 2 s.
+  EXPECT_NEAR(sim.episode()["response_latency_s"].get<double>(), 2.0, 0.011);
+}
+
+}  // namespace
+}  // namespace eyecontact

@@ -142,3 +142,59 @@ TEST(MotionPlanner, WaitsForTheAckAndTheStopAndIgnoresSpeechAndBlink) {
 
 }  // namespace
 }  // namespace eyecontact
+
+namespace eyecontact {
+namespace {
+
+// A device fault (issue 9): hold() gives the halt and stops the plan; after resume() the
+// interrupted waypoint is sent again, and the plan completes where it was going.
+TEST(MotionPlannerHold, HaltsAndResendsTheInterruptedWaypoint) {
+  MotionPlanner p;
+  FakeUnit unit;
+  PtuCommand out;
+  p.start(cmd(Command::Kind::kHeadShake, 7, 0.2, 4.0, 0.5));
+  ASSERT_TRUE(p.tick(&unit.state, out));
+  unit.send(out, 3);
+  const double first = out.pan_rad;
+  PtuCommand halt;
+  p.hold(halt);
+  EXPECT_EQ(halt.kind, PtuCommand::Kind::kHalt);
+  EXPECT_GT(halt.seq, out.seq);
+  EXPECT_TRUE(p.held());
+  EXPECT_FALSE(p.moving());
+  EXPECT_TRUE(p.active());
+  unit.send(halt, 1);  // the unit stops where it is
+  unit.target = unit.state.pan_rad;
+  for (int i = 0; i < 5; ++i) {
+    unit.tick();
+    EXPECT_FALSE(p.tick(&unit.state, out)) << "a held plan sends nothing";
+  }
+  p.resume();
+  ASSERT_TRUE(p.tick(&unit.state, out));
+  EXPECT_EQ(out.kind, PtuCommand::Kind::kMoveTo);
+  EXPECT_DOUBLE_EQ(out.pan_rad, first) << "the interrupted waypoint again";
+  EXPECT_GT(out.seq, halt.seq);
+  unit.send(out, 2);
+  // The rest of the shake, then the FSM's seq completes.
+  for (int i = 0; i < 50 && p.active(); ++i) {
+    unit.tick();
+    if (p.tick(&unit.state, out)) unit.send(out, 2);
+  }
+  EXPECT_FALSE(p.active());
+  EXPECT_EQ(p.done_seq(), 7u);
+  EXPECT_EQ(unit.received.size(), 5u);  // +A, halt, +A again, −A, centre
+}
+
+TEST(MotionPlannerHold, HoldWithoutAPlanIsOnlyAHalt) {
+  MotionPlanner p;
+  PtuCommand halt, out;
+  p.hold(halt);
+  EXPECT_EQ(halt.kind, PtuCommand::Kind::kHalt);
+  p.resume();
+  FakeUnit unit;
+  EXPECT_FALSE(p.tick(&unit.state, out));
+  EXPECT_FALSE(p.active());
+}
+
+}  // namespace
+}  // namespace eyecontact

@@ -4,6 +4,7 @@ eyecontact_test(test_sim
     ${CMAKE_CURRENT_SOURCE_DIR}/test_room.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_participant.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_sensors.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_fault_plan.cpp
   DEPENDS eyecontact::sim
   TIMEOUT 300)
 

@@ -7,6 +7,7 @@ eyecontact_test(test_vision
     ${CMAKE_CURRENT_SOURCE_DIR}/test_head_pose.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_vision_photos.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_vision_io.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_camera_stream.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_head_truth.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_forehead_gaze.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_model_paths.cpp

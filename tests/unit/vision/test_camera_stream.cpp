@@ -1,0 +1,82 @@
+// A network camera that vanishes and comes back (issue 9): a real MJPEG-over-HTTP server (what
+// IP cameras serve) on a local port, read by CameraCapture through OpenCV's FFmpeg backend.
+// Stopping the server is the camera going away: the capture must notice, report the fault in
+// its DeviceHealth, keep retrying without blocking for long, and deliver frames again once the
+// server is back.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <iostream>
+#include <string>
+
+#include "eyecontact/vision/camera_capture.hpp"
+#include "test_support/mjpeg_server.hpp"
+
+namespace eyecontact::vision {
+namespace {
+
+using namespace std::chrono_literals;
+using test_support::free_port;
+using test_support::MjpegServer;
+
+// Reads until a frame comes or `limit` passes; true with a frame.
+bool frame_within(CameraCapture& cap, CapturedFrame& f, std::chrono::steady_clock::duration limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end)
+    if (cap.read(f, 100ms)) return true;
+  return false;
+}
+
+TEST(CameraStream, AVanishedNetworkCameraIsAFaultAndIsReconnected) {
+  const unsigned short port = free_port();
+  MjpegServer server(port);
+  ASSERT_TRUE(server.start());
+  SteadyClock clock;
+  const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/stream.mjpg";
+  ASSERT_EQ(capture_kind(url), CaptureKind::kStream);
+  CameraCapture cap(CaptureOptions{url, 320, 240, 30.0, 0.5}, clock);
+  CapturedFrame f;
+  ASSERT_TRUE(frame_within(cap, f, 10s)) << "no frame from the stream";
+  EXPECT_EQ(f.image.cols, 320);
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(frame_within(cap, f, 2s));
+  HealthSnapshot h = cap.health().snapshot();
+  EXPECT_TRUE(h.up);
+  EXPECT_EQ(h.downs, 0u);
+
+  // The camera goes away.
+  server.stop();
+  const auto gone = std::chrono::steady_clock::now();
+  while (cap.health().snapshot().up && std::chrono::steady_clock::now() - gone < 10s)
+    (void)cap.read(f, 100ms);
+  const double noticed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - gone).count();
+  h = cap.health().snapshot();
+  EXPECT_FALSE(h.up) << "the vanished camera was not noticed";
+  EXPECT_EQ(h.downs, 1u);
+  EXPECT_EQ(h.last, DeviceFault::kSilent);
+  EXPECT_LT(noticed_s, 3.0);
+  // While it is gone: retried, counted once, and a read never blocks for long.
+  for (int i = 0; i < 10; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_FALSE(cap.read(f, 100ms));
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 2500ms);
+  }
+  EXPECT_GE(cap.stats().open_failures, 1u);
+  EXPECT_EQ(cap.health().snapshot().downs, 1u) << "one fault however many retries";
+
+  // Back: frames again within a few reconnect intervals.
+  ASSERT_TRUE(server.start());
+  const auto back = std::chrono::steady_clock::now();
+  ASSERT_TRUE(frame_within(cap, f, 10s)) << "the camera came back but no frame arrived";
+  const double recovered_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - back).count();
+  EXPECT_TRUE(cap.health().snapshot().up);
+  EXPECT_EQ(cap.stats().reconnects, 1u);
+  EXPECT_LT(recovered_s, 3.0);
+  std::cout << "network camera: gone noticed after " << noticed_s << " s, frames again "
+            << recovered_s << " s after it came back\n";
+}
+
+}  // namespace
+}  // namespace eyecontact::vision
