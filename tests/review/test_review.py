@@ -42,7 +42,7 @@ def run_tool(*args):
 # ------------------------------------------------------------------------------------------------
 # Hand-made session folders
 
-def write_session(root, name, start, episodes=(), end=True, tail=None, empty=False):
+def write_session(root, name, start, episodes=(), end=True, tail=None, empty=False, extra=()):
     folder = os.path.join(root, name)
     os.makedirs(folder)
     path = os.path.join(folder, "events.jsonl")
@@ -53,6 +53,8 @@ def write_session(root, name, start, episodes=(), end=True, tail=None, empty=Fal
                             "config_sha256": "0" * 64, **start}) + "\n")
         f.write('{"t":1.0,"type":"state","from":"IDLE","to":"OBSERVE"}\n')
         f.write('{"t":1.5,"type":"body","id":0,"x":1.0,"y":0.2,"theta_deg":3.0}\n')
+        for line in extra:
+            f.write(line + "\n")
         for i, ep in enumerate(episodes):
             f.write(json.dumps({"t": 70.0 + i, "type": "episode", **ep}) + "\n")
         if end:
@@ -526,6 +528,38 @@ class ReviewEdges(unittest.TestCase):
         r = run_tool(self.tmp, "--out", os.path.join(self.tmp, "o"))
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertTrue(os.path.isfile(os.path.join(self.tmp, "o", "figure9.png")))
+
+    def test_device_faults_are_counted_per_session(self):
+        start = {"condition": "M4", "participant": "P9", "session": "f", "seed": 1, "sim": True,
+                 "situation": "OFOV"}
+        # Two faults (a pulled laser cable: down + recovery = one fault; PTU garbage = one), a
+        # hold of 2.5 s and one of 0.5 s: 3.0 s held.
+        write_session(self.tmp, "faulty", start, [episode("failure", "M4", "OFOV")], extra=[
+            '{"t":10.1,"type":"fault","device":"laser","what":"unplugged","recovered":false}',
+            '{"t":10.1,"type":"hold","phase":"start","devices":["laser"]}',
+            '{"t":12.1,"type":"fault","device":"laser","what":"unplugged","recovered":true,'
+            '"down_s":2.0}',
+            '{"t":12.6,"type":"hold","phase":"end","held_s":2.5}',
+            '{"t":20.0,"type":"fault","device":"ptu","what":"garbage","recovered":true,"count":3}',
+            '{"t":20.0,"type":"hold","phase":"start","devices":["ptu"]}',
+            '{"t":20.5,"type":"hold","phase":"end","held_s":0.5}'])
+        write_session(self.tmp, "clean", {**start, "participant": "P8", "session": "c"},
+                      [episode("success", "M4", "OFOV", gaze=2.0)])
+        out = os.path.join(self.tmp, "fo")
+        r = run_tool(self.tmp, "--format", "json", "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        j = json.loads(r.stdout)
+        self.assertEqual(j["counts"]["sessions_with_faults"], 1)
+        w = [x for x in j["warnings"] if "device fault" in x]
+        self.assertEqual(len(w), 1)
+        self.assertIn("2 device fault(s) (laser, ptu)", w[0])
+        self.assertIn("3.0 s", w[0])
+        with open(os.path.join(out, "episodes.csv")) as f:
+            rows = {r["participant"]: r for r in csv.DictReader(f)}
+        self.assertEqual((rows["P9"]["faults"], rows["P9"]["held_s"]), ("2", "3.0"))
+        self.assertEqual((rows["P8"]["faults"], rows["P8"]["held_s"]), ("0", "0.0"))
+        md = run_tool(self.tmp)
+        self.assertIn("1 session(s) with device faults", md.stdout)
 
     def test_the_script_runs_with_debians_python(self):
         with open(TOOL) as f:
