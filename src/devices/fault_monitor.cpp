@@ -38,7 +38,7 @@ void FaultMonitor::fault_record(Nanos t, WatchedDevice d, DeviceFault what, bool
   if (down_for != nullptr) r.field("down_s", to_seconds(*down_for), 3);
   if (count != 0) r.field("count", count);
   records_.submit(r);
-  ++fault_records_;
+  if (!recovered || what == DeviceFault::kGarbage) ++faults_;
 }
 
 void FaultMonitor::tick(Nanos t, const std::array<HealthSnapshot, kWatchedDevices>& snapshots) {

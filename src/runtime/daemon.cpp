@@ -412,7 +412,7 @@ int run_daemon(const DaemonOptions& o) {
         .field("ptu_commands", ch.ptu_commands.dropped())
         .end_object();
     r.field("records_lost", rs.lost());
-    r.field("faults", session.faults() ? session.faults()->fault_records() : std::uint64_t{0});
+    r.field("faults", session.faults() ? session.faults()->faults() : std::uint64_t{0});
     r.field("realtime", rt.fifo_granted).field("memory_locked", rt.memlock_granted);
     records->submit(r);
   }

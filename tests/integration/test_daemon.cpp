@@ -20,6 +20,7 @@
 #include "test_support/notify_socket.hpp"
 #include "test_support/events.hpp"
 #include "test_support/process.hpp"
+#include "test_support/sim_config.hpp"
 #include "test_support/temp_dir.hpp"
 
 namespace eyecontact {
@@ -335,11 +336,8 @@ TEST(DaemonBehaviour, LadderDrivesThePtuEmulatorSpeaksAndBlinks) {
                      << "behaviour: {response_wait_s: 1.0, methods_file: " << methods << "}\n"
                      << "output:\n  eyes: {display: none, record_video: true}\n"
                      << "  speech: {playback: false}\n"
-                     << "sim:\n  homing_s: 0.2\n  situation: NPFOV\n  response:\n";
-  // A participant who never answers, so that every rung runs.
-  for (const char* a : {"ht", "hs", "rt", "blink"})
-    for (const char* f : {"cfov", "npfov", "fpfov", "ofov"})
-      std::ofstream(cfg, std::ios::app) << "    " << a << "_" << f << ": 0\n";
+                     << "sim:\n  homing_s: 0.2\n  situation: NPFOV\n"
+                     << test_support::never_answering_response();  // every rung runs
   Process p(kDaemon, {"--sim", "--config", cfg, "--duration", "22", "--session", "b"});
   ASSERT_EQ(p.wait_exit(60s), 0) << p.err();
   const fs::path folder = fs::path(dir.path()) / "b";

@@ -24,6 +24,7 @@
 #include "test_support/events.hpp"
 #include "test_support/mjpeg_server.hpp"
 #include "test_support/process.hpp"
+#include "test_support/sim_config.hpp"
 #include "test_support/temp_dir.hpp"
 
 namespace eyecontact {
@@ -50,9 +51,7 @@ std::string write_config(const std::string& dir) {
   std::ofstream out(cfg);
   out << "session: {log_dir: logs, observe_s: 3}\n"
       << "output:\n  eyes: {display: none}\n  speech: {playback: false}\n"
-      << "sim:\n  homing_s: 0.2\n  situation: OFOV\n  response:\n";
-  for (const char* a : {"ht", "hs", "rt", "blink"})
-    for (const char* f : {"cfov", "npfov", "fpfov", "ofov"}) out << "    " << a << "_" << f << ": 0\n";
+      << "sim:\n  homing_s: 0.2\n  situation: OFOV\n" << test_support::never_answering_response();
   return cfg;
 }
 
@@ -105,6 +104,7 @@ double sim_fault_time(const Session& s, const std::string& device, const std::st
 }
 
 // Nothing lost, the loop kept its period, the record ends properly.
+// `min_faults`: the faults the plan must at least give (a stop, or a garbage report, each).
 void expect_whole_record(const Session& s, std::uint64_t min_faults) {
   ASSERT_FALSE(s.ev.empty());
   const json& end = s.ev.back();
@@ -112,6 +112,10 @@ void expect_whole_record(const Session& s, std::uint64_t min_faults) {
   EXPECT_EQ(end["reason"], "duration");
   EXPECT_EQ(end["records_lost"], 0);
   EXPECT_GE(end["faults"].get<std::uint64_t>(), min_faults);
+  std::uint64_t faults = 0;  // a device stopping, and each garbage report; not the recoveries
+  for (const auto& f : of_type(s, "fault"))
+    if (f["recovered"] == false || f["what"] == "garbage") ++faults;
+  EXPECT_EQ(end["faults"].get<std::uint64_t>(), faults);
   for (const auto& ls : of_type(s, "loop_stats")) EXPECT_EQ(ls["records_lost"], 0);
   // The loop kept ticking through every fault: ticks ≈ duration × 30 Hz.
   const double t_end = end["t"];
@@ -191,7 +195,7 @@ TEST(Faults, PulledLaserCableSilenceAndGarbageAreRecordedHeldAndSurvived) {
   // Observation ends at 3 s; HT, 4 s wait, HS, 4 s wait, RT, 4 s wait: the faults fall into the
   // ladder.
   const Session s = run("laser", 34, {"laser:unplug@6+2", "laser:silence@15+2", "laser:garbage@24+1"});
-  expect_whole_record(s, 5);
+  expect_whole_record(s, 3);
 
   // Unplug: noticed at once (end of file on the line), back within 3 s of the replug (the
   // USB-powered sensor reboots: SCIP 1.1 probe, PP/VV/II, TM, MD).
@@ -250,7 +254,7 @@ TEST(Faults, PulledLaserCableSilenceAndGarbageAreRecordedHeldAndSurvived) {
 
 TEST(Faults, PtuUnplugSilenceAndGarbageHaltTheHeadAndTheLadderWaits) {
   const Session s = run("ptu", 34, {"ptu:unplug@5+2", "ptu:silence@14+2", "ptu:garbage@23+1"});
-  expect_whole_record(s, 5);
+  expect_whole_record(s, 3);
 
   const double unplug = sim_fault_time(s, "ptu", "unplug", "start");
   const double replug = sim_fault_time(s, "ptu", "unplug", "end");
@@ -339,7 +343,7 @@ TEST(Faults, AVanishedCameraIsAFaultRecordAndTheDaemonCarriesOn) {
   Session s;
   s.folder = fs::path(dir.path()) / "logs" / "cam";
   s.ev = read_events(s.folder / "events.jsonl");
-  expect_whole_record(s, 2);
+  expect_whole_record(s, 1);
   const auto c = fault_span(s, "camera", 0.0, "silent");
   ASSERT_TRUE(c) << "no camera fault/recovery pair";
   const double down_for = c->up["down_s"];

@@ -19,6 +19,7 @@
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/runtime/daemon.hpp"
 #include "test_support/process.hpp"
+#include "test_support/sim_config.hpp"
 #include "test_support/temp_dir.hpp"
 
 namespace eyecontact {
@@ -201,9 +202,7 @@ std::string busy_sim_config(const test_support::TempDir& dir) {
   out << "session: {log_dir: " << dir.path() << ", observe_s: 1}\n"
       << "behaviour: {response_wait_s: 3.0}\n"
       << "output:\n  eyes: {display: none, record_video: false}\n  speech: {playback: false}\n"
-      << "sim:\n  homing_s: 0.2\n  situation: NPFOV\n  response:\n";
-  for (const char* a : {"ht", "hs", "rt", "blink"})
-    for (const char* f : {"cfov", "npfov", "fpfov", "ofov"}) out << "    " << a << "_" << f << ": 0\n";
+      << "sim:\n  homing_s: 0.2\n  situation: NPFOV\n" << test_support::never_answering_response();
   return cfg;
 }
 

@@ -21,6 +21,7 @@
 #include "eyecontact/behaviour/method_table.hpp"
 #include "test_support/events.hpp"
 #include "test_support/process.hpp"
+#include "test_support/sim_config.hpp"
 #include "test_support/temp_dir.hpp"
 
 namespace eyecontact {
@@ -130,9 +131,7 @@ TEST(FastSim, EveryMethodClimbsItsLadderInEverySituation) {
     std::ofstream out(cfg);
     out << "session: {log_dir: logs, duration_s: 100, observe_s: 30}\n"
         << "output:\n  speech: {playback: false}\n"
-        << "sim:\n  response:\n";
-    for (const char* a : {"ht", "hs", "rt", "blink"})
-      for (const char* f : {"cfov", "npfov", "fpfov", "ofov"}) out << "    " << a << "_" << f << ": 0\n";
+        << "sim:\n" << test_support::never_answering_response();
   }
   const MethodTable table = default_method_table();
   for (const char* method : {"M1", "M2", "M3", "M4"}) {

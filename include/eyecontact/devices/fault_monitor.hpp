@@ -49,7 +49,8 @@ class FaultMonitor {
   // A PTU fault (down or garbage) was seen in the last tick.
   bool ptu_fault_now() const { return ptu_fault_now_; }
   bool up(WatchedDevice d) const { return dev_[index(d)].state == State::kUp; }
-  std::uint64_t fault_records() const { return fault_records_; }
+  // Faults so far: a device stopping, and each garbage report (a recovery is not another fault).
+  std::uint64_t faults() const { return faults_; }
   std::uint64_t holds() const { return holds_; }
 
  private:
@@ -76,7 +77,7 @@ class FaultMonitor {
   bool hold_recorded_ = false;  // a `hold` start record is open
   Nanos hold_since_{0};
   bool ptu_fault_now_ = false;
-  std::uint64_t fault_records_ = 0;
+  std::uint64_t faults_ = 0;
   std::uint64_t holds_ = 0;
 };
 

@@ -117,7 +117,7 @@ TEST(FaultMonitor, AFailureAndItsRecoveryAreTwoRecordsAndAHold) {
   EXPECT_EQ(h[0]["devices"], json::array({"laser"}));
   EXPECT_EQ(h[1]["phase"], "end");
   EXPECT_NEAR(h[1]["held_s"].get<double>(), to_seconds(up_at - down_at) + 0.5, 0.04);
-  EXPECT_EQ(r.monitor.fault_records(), 2u);
+  EXPECT_EQ(r.monitor.faults(), 1u) << "the recovery is not a second fault";
   EXPECT_FALSE(r.monitor.ptu_fault_now());
 }
 
@@ -164,6 +164,7 @@ TEST(FaultMonitor, GarbageIsReportedAtMostOncePerSecondWithItsCount) {
   EXPECT_EQ(f[0]["count"], 2u) << "the first garbage is reported at once";
   EXPECT_FALSE(r.monitor.held()) << "held 0.5 s after the last garbage only";
   EXPECT_EQ(r.records("hold").size(), 2u);
+  EXPECT_EQ(r.monitor.faults(), f.size()) << "each garbage report is a fault";
 }
 
 TEST(FaultMonitor, SettleZeroHoldsOnlyWhileDown) {
