@@ -12,6 +12,7 @@
 
 #include "eyecontact/core/logging.hpp"
 #include "eyecontact/core/record_writer.hpp"
+#include "eyecontact/devices/device_health.hpp"
 #include "eyecontact/runtime/daemon_tick.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
 #include "eyecontact/runtime/session.hpp"
@@ -67,6 +68,63 @@ TEST(NoAlloc, TheDaemonTickNeverAllocates) {
   EXPECT_GE(ticks, 9000u);
   EXPECT_EQ(g_allocations.load(), 0u);
   EXPECT_GE(records.stats().written, 29u);  // loop_stats at t = 10, 20 … 290 s were made
+  logging::shutdown();
+}
+
+// The fault paths on the tick: a laser that is pulled and comes back, a PTU that sends garbage,
+// over and over. The monitor reads the drivers' health, writes `fault` and `hold` records and
+// holds, all without the heap. (The drivers' side runs between ticks here, as on its threads.)
+class FaultyDevices final : public TickBody {
+ public:
+  FaultyDevices(TickBody& inner, DeviceHealth& laser, DeviceHealth& ptu)
+      : inner_(inner), laser_(laser), ptu_(ptu) {}
+  void read(Nanos now) override { inner_.read(now); }
+  void update(Nanos now) override { inner_.update(now); }
+  void write(Nanos now) override {
+    inner_.write(now);
+    const std::uint64_t phase = ticks_++ % 300;  // every 10 s
+    if (phase == 0) { laser_.up(); ptu_.up(); }
+    if (phase == 60) laser_.down(DeviceFault::kUnplugged);
+    if (phase == 120) laser_.up();
+    if (phase >= 150 && phase < 180) ptu_.garbage(2);
+  }
+  bool done() const override { return inner_.done(); }
+
+ private:
+  TickBody& inner_;
+  DeviceHealth& laser_;
+  DeviceHealth& ptu_;
+  std::uint64_t ticks_ = 0;
+};
+
+TEST(NoAlloc, FaultRecordsAndHoldsNeverAllocate) {
+  logging::init({"info", "", ""});
+  VirtualClock clock;
+  RecordWriter records({"/dev/null", 4096, 1s}, clock, clock.now());
+  records.start();
+  Pipeline pipeline(QueueConfig{}, Components{}, clock);
+  SessionInfo info;
+  info.duration = 120s;  // 12 outages and 12 garbage bursts
+  Session session(info, pipeline.channels(), records, clock.now());
+  DeviceHealth laser;
+  DeviceHealth ptu;
+  session.watch({&laser, &ptu, nullptr, nullptr}, FaultMonitorParams{});
+  TickLoop loop(clock, {from_seconds(1.0 / 30), 5s});
+  SystemdNotifier notifier;
+  DaemonTick tick(session, pipeline, loop, notifier, records, /*lockstep=*/true);
+  FaultyDevices faulty(tick, laser, ptu);
+  CountingTick counting(faulty);
+  std::atomic<bool> stop{false};
+  g_allocations = 0;
+  const auto ticks = loop.run(counting, stop);
+  records.stop();
+  EXPECT_GE(ticks, 3600u);
+  EXPECT_EQ(g_allocations.load(), 0u);
+  ASSERT_NE(session.faults(), nullptr);
+  // 12 outages, and 12 bursts of 1 s of garbage (one or two reports each).
+  EXPECT_GE(session.faults()->faults(), 24u);
+  EXPECT_LE(session.faults()->faults(), 36u);
+  EXPECT_GE(session.faults()->holds(), 24u);
   logging::shutdown();
 }
 
