@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include <fmt/format.h>
+#include <opencv2/core/utility.hpp>
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/embedded_configs.hpp"
@@ -196,6 +197,11 @@ int run_daemon(const DaemonOptions& o) {
       return kExitCantCreate;
     }
   }
+
+  // OpenCV's own thread pool stays off: vision runs on the camera-capture and FDM threads only,
+  // so no pool of TBB workers competes with the 30 Hz loop for the robot PC's cores, the CPU
+  // figures are per thread, and ThreadSanitizer sees every hand-off (it cannot see TBB's).
+  cv::setNumThreads(1);
 
   // Vision models (dlib's 68-point predictor, 100 MB, 0.6–0.9 s) load before the session clock
   // starts; the Devices made in step 5 then find them in memory (≈40 ms instead of ≈1 s).

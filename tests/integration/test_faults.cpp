@@ -335,7 +335,17 @@ TEST(Faults, AVanishedCameraIsAFaultRecordAndTheDaemonCarriesOn) {
   Process p(kDaemon, {"--config", cfg, "--laser-port", "none", "--ptu-port", "none", "--camera",
                       url, "--duration", "14", "--session", "cam"},
             {}, dir.path());
-  std::this_thread::sleep_for(5s);
+  // Pull the camera once it delivers (the robot's start-up loads the vision models first, which
+  // takes seconds under the sanitizers): the first `head` record says frames arrive.
+  const fs::path events = fs::path(dir.path()) / "logs" / "cam" / "events.jsonl";
+  const auto give_up = std::chrono::steady_clock::now() + 60s;
+  bool delivering = false;
+  while (!delivering && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(100ms);
+    delivering = test_support::slurp(events).find(R"("type":"head")") != std::string::npos;
+  }
+  ASSERT_TRUE(delivering) << "no head record within 60 s";
+  std::this_thread::sleep_for(1s);
   camera.stop();
   std::this_thread::sleep_for(3s);
   ASSERT_TRUE(camera.start()) << camera.error();
