@@ -48,26 +48,46 @@ class CountingTick final : public TickBody {
   std::uint64_t ticks_ = 0;
 };
 
+// The daemon's tick in lockstep on a virtual clock, records to /dev/null, no behaviour shell.
+struct LockstepDaemon {
+  explicit LockstepDaemon(std::chrono::seconds duration)
+      : records({"/dev/null", 4096, 1s}, clock, clock.now()),
+        pipeline(QueueConfig{}, Components{}, clock),
+        session(info_for(duration), pipeline.channels(), records, clock.now()),
+        loop(clock, {from_seconds(1.0 / 30), 5s}),
+        tick(session, pipeline, loop, notifier, records, /*lockstep=*/true) {
+    records.start();
+  }
+  static SessionInfo info_for(std::chrono::seconds duration) {
+    SessionInfo info;
+    info.duration = duration;
+    return info;
+  }
+  // Runs every tick through `body` (which wraps `tick`) with the counter armed; returns ticks.
+  std::uint64_t run(TickBody& body) {
+    CountingTick counting(body);
+    std::atomic<bool> stop{false};
+    g_allocations = 0;
+    const auto ticks = loop.run(counting, stop);
+    records.stop();
+    return ticks;
+  }
+
+  VirtualClock clock;
+  RecordWriter records;
+  Pipeline pipeline;
+  Session session;
+  TickLoop loop;
+  SystemdNotifier notifier;
+  DaemonTick tick;
+};
+
 TEST(NoAlloc, TheDaemonTickNeverAllocates) {
   logging::init({"info", "", ""});
-  VirtualClock clock;
-  RecordWriter records({"/dev/null", 4096, 1s}, clock, clock.now());
-  records.start();
-  Pipeline pipeline(QueueConfig{}, Components{}, clock);
-  SessionInfo info;
-  info.duration = 300s;  // 9000 ticks, 30 loop_stats records and progress lines
-  Session session(info, pipeline.channels(), records, clock.now());
-  TickLoop loop(clock, {from_seconds(1.0 / 30), 5s});
-  SystemdNotifier notifier;
-  DaemonTick tick(session, pipeline, loop, notifier, records, /*lockstep=*/true);
-  CountingTick counting(tick);
-  std::atomic<bool> stop{false};
-  g_allocations = 0;
-  const auto ticks = loop.run(counting, stop);
-  records.stop();
-  EXPECT_GE(ticks, 9000u);
+  LockstepDaemon d(300s);  // 9000 ticks, 30 loop_stats records and progress lines
+  EXPECT_GE(d.run(d.tick), 9000u);
   EXPECT_EQ(g_allocations.load(), 0u);
-  EXPECT_GE(records.stats().written, 29u);  // loop_stats at t = 10, 20 … 290 s were made
+  EXPECT_GE(d.records.stats().written, 29u);  // loop_stats at t = 10, 20 … 290 s were made
   logging::shutdown();
 }
 
@@ -83,7 +103,10 @@ class FaultyDevices final : public TickBody {
   void write(Nanos now) override {
     inner_.write(now);
     const std::uint64_t phase = ticks_++ % 300;  // every 10 s
-    if (phase == 0) { laser_.up(); ptu_.up(); }
+    if (phase == 0) {
+      laser_.up();
+      ptu_.up();
+    }
     if (phase == 60) laser_.down(DeviceFault::kUnplugged);
     if (phase == 120) laser_.up();
     if (phase >= 150 && phase < 180) ptu_.garbage(2);
@@ -99,32 +122,18 @@ class FaultyDevices final : public TickBody {
 
 TEST(NoAlloc, FaultRecordsAndHoldsNeverAllocate) {
   logging::init({"info", "", ""});
-  VirtualClock clock;
-  RecordWriter records({"/dev/null", 4096, 1s}, clock, clock.now());
-  records.start();
-  Pipeline pipeline(QueueConfig{}, Components{}, clock);
-  SessionInfo info;
-  info.duration = 120s;  // 12 outages and 12 garbage bursts
-  Session session(info, pipeline.channels(), records, clock.now());
+  LockstepDaemon d(120s);  // 12 outages and 12 garbage bursts
   DeviceHealth laser;
   DeviceHealth ptu;
-  session.watch({&laser, &ptu, nullptr, nullptr}, FaultMonitorParams{});
-  TickLoop loop(clock, {from_seconds(1.0 / 30), 5s});
-  SystemdNotifier notifier;
-  DaemonTick tick(session, pipeline, loop, notifier, records, /*lockstep=*/true);
-  FaultyDevices faulty(tick, laser, ptu);
-  CountingTick counting(faulty);
-  std::atomic<bool> stop{false};
-  g_allocations = 0;
-  const auto ticks = loop.run(counting, stop);
-  records.stop();
-  EXPECT_GE(ticks, 3600u);
+  d.session.watch({&laser, &ptu, nullptr, nullptr}, FaultMonitorParams{});
+  FaultyDevices faulty(d.tick, laser, ptu);
+  EXPECT_GE(d.run(faulty), 3600u);
   EXPECT_EQ(g_allocations.load(), 0u);
-  ASSERT_NE(session.faults(), nullptr);
+  ASSERT_NE(d.session.faults(), nullptr);
   // 12 outages, and 12 bursts of 1 s of garbage (one or two reports each).
-  EXPECT_GE(session.faults()->faults(), 24u);
-  EXPECT_LE(session.faults()->faults(), 36u);
-  EXPECT_GE(session.faults()->holds(), 24u);
+  EXPECT_GE(d.session.faults()->faults(), 24u);
+  EXPECT_LE(d.session.faults()->faults(), 36u);
+  EXPECT_GE(d.session.faults()->holds(), 24u);
   logging::shutdown();
 }
 
