@@ -33,6 +33,11 @@ function(eyecontact_test name)
   if(ARG_LABELS)
     list(GET ARG_LABELS 0 label)
   endif()
+  # The ThreadSanitizer run builds only what its tests need: the target `threaded_tests`
+  # (declared in tests/CMakeLists.txt) depends on every binary labelled `threaded`.
+  if(label STREQUAL "threaded")
+    set_property(GLOBAL APPEND PROPERTY EYECONTACT_THREADED_TESTS ${name})
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     PROPERTIES LABELS ${label} TIMEOUT ${ARG_TIMEOUT}

@@ -4,6 +4,12 @@ include(GoogleTest)
 add_subdirectory(unit)
 add_subdirectory(integration)
 add_subdirectory(install)
+
+# Every test binary labelled `threaded` (and, through their dependencies, the executables they
+# run): what `tools/test tsan` builds instead of the whole tree.
+get_property(_threaded_tests GLOBAL PROPERTY EYECONTACT_THREADED_TESTS)
+add_custom_target(threaded_tests)
+add_dependencies(threaded_tests ${_threaded_tests})
 if(EYECONTACT_BENCH)
   add_subdirectory(bench)
 endif()

@@ -10,8 +10,7 @@ namespace eyecontact::scip {
 
 namespace {
 
-bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
-bool is_status_char(char c) { return (c >= '0' && c <= '9') || is_upper(c); }
+bool is_status_char(char c) { return is_digit(c) || is_upper(c); }
 bool is_printable(char c) { return c >= 0x20 && c <= 0x7E; }
 
 // An echo starts with a 2-letter command symbol (A2) and is printable text. Status lines start

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "eyecontact/devices/scip/encoding.hpp"
 #include "eyecontact/devices/scip/urg04lx.hpp"
 
 namespace eyecontact::scip {
@@ -23,8 +24,6 @@ constexpr Symbol kSymbols[] = {
 
 // Bit rates SS accepts (A5, SPEC-16).
 constexpr std::uint32_t kBitRates[] = {19200, 38400, 57600, 115200, 250000, 500000, 750000};
-
-bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 // Fixed-width ASCII decimal; -1 when any character is not a digit.
 int parse_digits(std::string_view s) {

@@ -1,11 +1,8 @@
 #include "eyecontact/devices/scip/status.hpp"
 
-namespace eyecontact::scip {
+#include "eyecontact/devices/scip/encoding.hpp"
 
-namespace {
-bool is_digit(char c) { return c >= '0' && c <= '9'; }
-bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
-}  // namespace
+namespace eyecontact::scip {
 
 std::string_view to_string(StatusClass c) {
   switch (c) {

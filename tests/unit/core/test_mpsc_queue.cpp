@@ -10,7 +10,7 @@
 namespace eyecontact {
 namespace {
 
-struct Item {
+struct MpscItem {
   std::uint32_t producer = 0;
   std::uint32_t seq = 0;
   std::uint64_t check = 0;
@@ -34,12 +34,12 @@ TEST(MpscQueue, CapacityIsAPowerOfTwoAndFullIsRefused) {
 
 TEST(MpscQueue, FourProducersOneConsumerLoseNothingAndKeepEachProducersOrder) {
   constexpr std::uint32_t kProducers = 4, kEach = 50000;
-  MpscQueue<Item> q(256);
+  MpscQueue<MpscItem> q(256);
   std::vector<std::thread> producers;
   for (std::uint32_t p = 0; p < kProducers; ++p) {
     producers.emplace_back([&, p] {
       for (std::uint32_t i = 0; i < kEach; ++i) {
-        const Item it{p, i, (std::uint64_t{p} << 32) ^ (i * 2654435761u)};
+        const MpscItem it{p, i, (std::uint64_t{p} << 32) ^ (i * 2654435761u)};
         while (!q.try_push(it)) std::this_thread::yield();
       }
     });
@@ -47,7 +47,7 @@ TEST(MpscQueue, FourProducersOneConsumerLoseNothingAndKeepEachProducersOrder) {
   std::vector<std::uint32_t> next(kProducers, 0);
   std::uint64_t received = 0;
   bool ordered = true, intact = true;
-  Item it;
+  MpscItem it;
   while (received < std::uint64_t{kProducers} * kEach) {
     if (!q.try_pop(it)) {
       std::this_thread::yield();

@@ -12,7 +12,7 @@
 namespace eyecontact::vision {
 namespace {
 
-const CameraIntrinsics kK = CameraIntrinsics::from_hfov(640, 480, deg_to_rad(60.0));
+const CameraIntrinsics kTruthCamera = CameraIntrinsics::from_hfov(640, 480, deg_to_rad(60.0));
 const Eigen::Matrix3d kCvToBody = (Eigen::Matrix3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished();
 // The marker's axes (x right, y up, z out of it) on a head that faces the camera squarely.
 const Eigen::Matrix3d kMarkerOnFrontalHead =
@@ -31,8 +31,8 @@ cv::Mat render_marker(const Eigen::Matrix3d& r_body, const Eigen::Vector3d& p_bo
   for (const auto& c : {Eigen::Vector3d(-h, h, 0), Eigen::Vector3d(h, h, 0),
                         Eigen::Vector3d(h, -h, 0), Eigen::Vector3d(-h, -h, 0)}) {
     const Eigen::Vector3d q = r_cv * c + t_cv;
-    dst.emplace_back(static_cast<float>(kK.fx_px * q.x() / q.z() + kK.cx_px),
-                     static_cast<float>(kK.fy_px * q.y() / q.z() + kK.cy_px));
+    dst.emplace_back(static_cast<float>(kTruthCamera.fx_px * q.x() / q.z() + kTruthCamera.cx_px),
+                     static_cast<float>(kTruthCamera.fy_px * q.y() / q.z() + kTruthCamera.cy_px));
   }
   const std::vector<cv::Point2f> src{{0, 0}, {300, 0}, {300, 300}, {0, 300}};
   cv::Mat image(480, 640, CV_8UC1, cv::Scalar(128));
@@ -56,7 +56,7 @@ TEST(ArucoMarkerTracker, RecoversRenderedMarkerPoses) {
     const HeadPose head = pose_from_camera_angles({0.6, 0.05, 0.02}, deg_to_rad(yaw),
                                                   deg_to_rad(5.0), deg_to_rad(-3.0));
     const Eigen::Matrix3d r = marker_for_head(head, Eigen::Matrix3d::Identity());
-    const MarkerPose m = tracker.detect(render_marker(r, head.position_m, 0.10), kK);
+    const MarkerPose m = tracker.detect(render_marker(r, head.position_m, 0.10), kTruthCamera);
     ASSERT_TRUE(m.found);
     EXPECT_LT(rad_to_deg(Eigen::AngleAxisd(m.rotation.transpose() * r).angle()), 2.0);
     EXPECT_NEAR(m.position_m.norm(), head.position_m.norm(), 0.02);

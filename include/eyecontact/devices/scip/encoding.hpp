@@ -26,6 +26,10 @@ constexpr char sum(std::string_view covered) noexcept {
 
 constexpr bool is_encoded_char(char c) noexcept { return c >= 0x30 && c <= 0x6F; }
 
+// The ASCII classes that command symbols (two capitals), status codes and decimal parameters use.
+constexpr bool is_digit(char c) noexcept { return c >= '0' && c <= '9'; }
+constexpr bool is_upper(char c) noexcept { return c >= 'A' && c <= 'Z'; }
+
 // Largest value an n-character encoding can carry: 2 → 4095, 3 → 262143, 4 → 16777215 (A4).
 constexpr std::uint32_t max_encodable(int width) noexcept {
   return width <= 0 ? 0u : (width >= 5 ? 0x3FFF'FFFFu : (1u << (6 * width)) - 1u);

@@ -17,7 +17,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-constexpr Nanos kStep = 1ms;
+constexpr Nanos kModelStep = 1ms;
 
 // A model plus the driver's parser on the other end of the "wire".
 struct Rig {
@@ -49,7 +49,7 @@ struct Rig {
     std::vector<Reply> got;
     const Nanos end = t + d;
     while (t < end) {
-      t += kStep;
+      t += kModelStep;
       model.advance(t);
       const auto rs = parser.feed(model.take_output());
       for (const auto& r : rs) {
@@ -166,7 +166,7 @@ TEST(PtuModel, TrapezoidalMoveTimingMatchesTheAnalyticProfile) {
   const Nanos start = rig.t;
   const auto rs = rig.run_for(5s, is_success);
   ASSERT_FALSE(rs.empty());
-  EXPECT_NEAR(to_seconds(rig.t - start), 1.5, to_seconds(kStep));
+  EXPECT_NEAR(to_seconds(rig.t - start), 1.5, to_seconds(kModelStep));
   EXPECT_EQ(rig.query("pp "), 1000.0);
 }
 
@@ -179,7 +179,7 @@ TEST(PtuModel, MoveWithTheManualsBaseSpeedAndPositionWhileMoving) {
   EXPECT_NEAR(rig.query("pd "), 1000.0, 1.0); // PD answers the current speed
   rig.send_raw("a ");
   rig.run_for(2s, is_success);
-  EXPECT_NEAR(to_seconds(rig.t), 1.0, to_seconds(kStep));
+  EXPECT_NEAR(to_seconds(rig.t), 1.0, to_seconds(kModelStep));
 }
 
 TEST(PtuModel, OffsetIsRelativeToTheCurrentPosition) {
@@ -200,7 +200,7 @@ TEST(PtuModel, AwaitHoldsTheChannelUntilMotionEnds) {
   EXPECT_TRUE(rig.model.awaiting());
   std::string out;
   for (int i = 0; i < 3000 && out.empty(); ++i) {
-    rig.t += kStep;
+    rig.t += kModelStep;
     rig.model.advance(rig.t);
     out = rig.model.take_output();
   }
@@ -301,7 +301,7 @@ TEST(PtuModel, ResetIsSilentForItsDurationThenPrintsTheResetReply) {
   ASSERT_FALSE(rs.empty());
   EXPECT_EQ(rs.back().kind, ReplyKind::kResetComplete);
   EXPECT_EQ(rs.size(), 1U);
-  EXPECT_NEAR(to_seconds(rig.t - start), 3.0, to_seconds(kStep));
+  EXPECT_NEAR(to_seconds(rig.t - start), 3.0, to_seconds(kModelStep));
   EXPECT_EQ(rig.query("pp "), 0.0);
 }
 
