@@ -16,11 +16,13 @@ function(eyecontact_module name)
   add_library(eyecontact::${name} ALIAS eyecontact_${name})
 endfunction()
 
-# eyecontact_test(NAME SOURCES... DEPENDS targets... [LABELS labels...])
+# eyecontact_test(NAME SOURCES... DEPENDS targets... [LABELS labels...] [TIMEOUT s] [COST c])
 # A GoogleTest binary registered with CTest (each TEST a CTest case). Label `threaded` puts it in
-# the ThreadSanitizer run of .ci/run.
+# the ThreadSanitizer run of .ci/run. COST (CTest's scheduling weight, default 0) starts the
+# binary's cases first under `ctest -j` on a machine without earlier timings: give it to binaries
+# whose cases run whole sessions in real time, so the longest ones do not start last.
 function(eyecontact_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;COST" "SOURCES;DEPENDS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE eyecontact_options ${ARG_DEPENDS} GTest::gtest_main GTest::gmock)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -38,8 +40,11 @@ function(eyecontact_test name)
   if(label STREQUAL "threaded")
     set_property(GLOBAL APPEND PROPERTY EYECONTACT_THREADED_TESTS ${name})
   endif()
+  if(NOT ARG_COST)
+    set(ARG_COST 0)
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES LABELS ${label} TIMEOUT ${ARG_TIMEOUT}
+    PROPERTIES LABELS ${label} TIMEOUT ${ARG_TIMEOUT} COST ${ARG_COST}
     DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -18,5 +18,5 @@ endif()
 # Debian's interpreter (python3-pandas & co.; another python3 may come first on PATH).
 add_test(NAME review.unit
          COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/review -v)
-set_tests_properties(review.unit PROPERTIES LABELS "review" TIMEOUT 300
+set_tests_properties(review.unit PROPERTIES LABELS "review" TIMEOUT 300 COST 500
                      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")

@@ -4,7 +4,8 @@ eyecontact_test(test_daemon
   SOURCES test_daemon.cpp
   DEPENDS nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   LABELS threaded integration
-  TIMEOUT 300)
+  TIMEOUT 300
+  COST 20)
 target_compile_definitions(test_daemon PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")
 # Sanitized daemons run several times slower: time limits meant for the release binary scale.
 if(EYECONTACT_SANITIZE)
@@ -17,7 +18,8 @@ eyecontact_test(test_ops
   SOURCES test_ops.cpp
   DEPENDS eyecontact::runtime nlohmann_json::nlohmann_json yaml-cpp
   LABELS threaded integration
-  TIMEOUT 300)
+  TIMEOUT 300
+  COST 20)
 target_compile_definitions(test_ops PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")
 if(EYECONTACT_SANITIZE)
   target_compile_definitions(test_ops PRIVATE EYECONTACT_SLOW_BUILD=1)
@@ -29,7 +31,8 @@ eyecontact_test(test_faults
   SOURCES test_faults.cpp
   DEPENDS nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   LABELS threaded integration
-  TIMEOUT 400)
+  TIMEOUT 400
+  COST 40)
 target_compile_definitions(test_faults PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")
 if(EYECONTACT_SANITIZE)
   target_compile_definitions(test_faults PRIVATE EYECONTACT_SLOW_BUILD=1)
@@ -43,7 +46,7 @@ if(NOT EYECONTACT_SANITIZE)
   add_test(NAME soak_short
     COMMAND ${PROJECT_SOURCE_DIR}/tools/soak --bin $<TARGET_FILE_DIR:eyecontactd> --minutes 2
             --faults --sample-s 2)
-  set_tests_properties(soak_short PROPERTIES LABELS "soak;integration" TIMEOUT 400)
+  set_tests_properties(soak_short PROPERTIES LABELS "soak;integration" TIMEOUT 400 COST 1000)
 endif()
 
 # The systemd unit, checked by systemd's own tools (skipped where systemd-analyze is missing).
@@ -100,7 +103,8 @@ eyecontact_test(test_sim_session
   SOURCES test_sim_session.cpp
   DEPENDS eyecontact::behaviour nlohmann_json::nlohmann_json
   LABELS integration
-  TIMEOUT 900)
+  TIMEOUT 900
+  COST 30)
 target_compile_definitions(test_sim_session PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>"
                                             EYECONTACT_PATH="$<TARGET_FILE:eyecontact>")
 add_dependencies(test_sim_session eyecontactd eyecontact)
