@@ -222,6 +222,8 @@ UrgEmulator::Stats UrgEmulator::stats() const {
   s.model = model_->stats();
   s.plugged = pty_.plugged();
   s.silent = silent_;
+  s.time_adjust_mode = model_->time_adjust_mode();
+  s.streaming = model_->streaming();
   return s;
 }
 

@@ -97,6 +97,8 @@ class UrgEmulator {
     std::uint64_t boots = 0;
     bool plugged = true;
     bool silent = false;
+    bool time_adjust_mode = false;  // the model's state, for tests to wait on
+    bool streaming = false;
   };
 
   // Creates the pty and its symlink at once (throws when that is impossible: refusing to start).

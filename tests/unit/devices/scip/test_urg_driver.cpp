@@ -90,13 +90,27 @@ class UrgDriverPty : public ::testing::Test {
     }
     return got;
   }
-  // Sends raw requests to the emulator (to put it into a state before the driver connects).
-  void raw_send(std::string_view bytes, std::chrono::milliseconds linger) {
+  // Sends raw requests to the emulator (to put it into a state before the driver connects) and
+  // keeps the line open until `reached` holds for the emulator's stats (it has read the request
+  // and answered it, say), or `timeout` passes; false on timeout.
+  template <class Pred>
+  bool raw_send(std::string_view bytes, Pred reached, std::chrono::milliseconds timeout = 5s) {
     auto link = serial::make_serial_link(path_, 19200);
-    ASSERT_TRUE(link->open()) << link->error();
-    ASSERT_TRUE(link->write(bytes, 1s));
-    std::this_thread::sleep_for(linger);
+    EXPECT_TRUE(link->open()) << link->error();
+    EXPECT_TRUE(link->write(bytes, 1s));
+    const bool ok = wait_until([&] { return reached(emulator_->stats()); }, timeout);
     link->close();
+    return ok;
+  }
+  // Polls `cond` every few ms until it holds or `timeout` passes.
+  template <class Cond>
+  bool wait_until(Cond cond, std::chrono::milliseconds timeout) {
+    const Nanos deadline = clock_.now() + timeout;
+    while (!cond()) {
+      if (clock_.now() >= deadline) return false;
+      clock_.sleep_until(clock_.now() + 2ms);
+    }
+    return true;
   }
 
   test_support::TempDir dir_;
@@ -172,7 +186,11 @@ TEST_F(UrgDriverPty, LeavesTimeAdjustModeWithTm2) {
   UrgEmulatorConfig cfg;
   cfg.model.boot_in_scip2 = true;
   start_emulator(cfg);
-  raw_send("TM0\n", 100ms);  // someone left the sensor in TM adjust mode (A3: QT → 0E)
+  // Someone left the sensor in TM adjust mode (A3: QT → 0E): the request read and answered.
+  const auto before = emulator_->stats();
+  ASSERT_TRUE(raw_send("TM0\n", [&](const UrgEmulator::Stats& e) {
+    return e.model.requests > before.model.requests && e.time_adjust_mode;
+  }));
   auto d = make_driver();
   EXPECT_EQ(read_scans(*d, 3, 3s), 3) << d->last_error();
   EXPECT_EQ(d->stats().tm_mode_exits, 1u);
@@ -185,8 +203,10 @@ TEST_F(UrgDriverPty, StopsASensorThatIsStillStreaming) {
   start_emulator(cfg);
   // A previous run left an unlimited MD stream going; its blocks are still in the line when we
   // open it (A9: QT, read up to 3 blocks looking for its reply, QT again).
-  raw_send("MD0044072500000\n", 450ms);
+  ASSERT_TRUE(raw_send("MD0044072500000\n",
+                       [](const UrgEmulator::Stats& e) { return e.model.scan_blocks >= 3; }));
   ASSERT_GE(emulator_->stats().model.scan_blocks, 3u);
+  ASSERT_TRUE(emulator_->stats().streaming);
   UrgDriver d(std::make_unique<NoDrainLink>(serial::make_serial_link(path_, 19200)), clock_);
   LaserScan scan;
   ASSERT_TRUE(d.read(scan, 3s)) << d.last_error();
@@ -339,7 +359,17 @@ TEST_F(UrgDriverPty, CaptureHoldsExactlyTheBytesTheSensorSent) {
     ASSERT_EQ(read_scans(*d, 3, 3s), 3);
     d->close();  // QT, read through its reply: after that the sensor sends nothing
   }
-  std::this_thread::sleep_for(50ms);
+  // The driver read through the QT reply and closed its capture. Stop the emulator only once it
+  // has put exactly as many bytes on the line as the file holds (its stats are updated under its
+  // lock after each write), so the comparison below sees everything it sent.
+  const auto capture_size = [&] {
+    std::error_code ec;
+    const auto n = std::filesystem::file_size(dc.capture_path, ec);
+    return ec ? std::uintmax_t{0} : n;
+  };
+  EXPECT_TRUE(wait_until(
+      [&] { return capture_size() == emulator_->stats().bytes_written; }, 5s))
+      << capture_size() << " bytes captured, " << emulator_->stats().bytes_written << " sent";
   emulator_->stop();
   std::ifstream f(dc.capture_path, std::ios::binary);
   const std::string captured((std::istreambuf_iterator<char>(f)), {});
