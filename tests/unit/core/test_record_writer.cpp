@@ -130,7 +130,11 @@ TEST(RecordWriter, FullDiskIsCountedReportedAndSurvived) {
     r.field("i", i);
     (w.submit(r) ? accepted : refused)++;
   }
-  std::this_thread::sleep_for(50ms);
+  // The writer has taken a record and failed to write it (it keeps the record and retries).
+  const auto give_up = std::chrono::steady_clock::now() + 10s;
+  while (w.stats().write_errors == 0 && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(1ms);
+  ASSERT_GT(w.stats().write_errors, 0u) << "no failed write within 10 s";
   w.stop(50ms);
   const auto s = w.stats();
   EXPECT_EQ(s.written, 0u);
@@ -179,7 +183,9 @@ TEST(RecordWriter, FileIsReadableWhileWritingUpToTheLastRecord) {
     w.submit(r);
   }
   // Without stop(): a reader (or a crash) sees every record already handed to the kernel.
-  for (int tries = 0; tries < 200 && w.stats().written < 10; ++tries) std::this_thread::sleep_for(5ms);
+  const auto give_up = std::chrono::steady_clock::now() + 10s;
+  while (w.stats().written < 10 && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(5ms);
   EXPECT_EQ(read_lines(path).size(), 10u);
   w.stop();
 }
