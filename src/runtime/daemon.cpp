@@ -343,11 +343,7 @@ int run_daemon(const DaemonOptions& o) {
   const RealtimeResult rt = fast ? RealtimeResult{}
                                  : request_realtime(cfg.loop.realtime_priority,
                                                     cfg.loop.lock_memory);
-  if (rt.fifo_requested && !rt.fifo_granted)
-    logging::get("loop")->warn("SCHED_FIFO {} refused: {}; running with normal scheduling",
-                               cfg.loop.realtime_priority, rt.fifo_error);
-  if (rt.memlock_requested && !rt.memlock_granted)
-    logging::get("loop")->warn("mlockall refused: {}; memory may be paged", rt.memlock_error);
+  warn_realtime_refusals(rt, cfg.loop.realtime_priority);
 
   // 7. The loop.
   TickLoop loop(session_clock, {from_seconds(1.0 / cfg.loop.rate_hz),

@@ -7,6 +7,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "eyecontact/core/logging.hpp"
+
 namespace eyecontact {
 
 RealtimeResult request_realtime(int priority, bool lock_memory) {
@@ -34,6 +36,14 @@ RealtimeResult request_realtime(int priority, bool lock_memory) {
     }
   }
   return r;
+}
+
+void warn_realtime_refusals(const RealtimeResult& result, int priority) {
+  if (result.fifo_requested && !result.fifo_granted)
+    logging::get("loop")->warn("SCHED_FIFO {} refused: {}; running with normal scheduling",
+                               priority, result.fifo_error);
+  if (result.memlock_requested && !result.memlock_granted)
+    logging::get("loop")->warn("mlockall refused: {}; memory may be paged", result.memlock_error);
 }
 
 void set_thread_name(const char* name) {

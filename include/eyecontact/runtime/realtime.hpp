@@ -19,6 +19,9 @@ struct RealtimeResult {
 // Applies to the calling thread (SCHED_FIFO at `priority`, 0 = do not ask) and, for memory
 // locking, to the whole process. Never throws.
 RealtimeResult request_realtime(int priority, bool lock_memory);
+// Says once, on the `loop` logger, what was requested and refused (a warning each), so the
+// operator knows the loop runs with normal scheduling or pageable memory.
+void warn_realtime_refusals(const RealtimeResult& result, int priority);
 
 // Names the calling thread (visible in top -H, gdb and the journal); at most 15 characters kept.
 void set_thread_name(const char* name);
