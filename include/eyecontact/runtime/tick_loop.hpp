@@ -47,7 +47,13 @@ class DurationStats {
   double stddev_ms() const;
   double min_ms() const { return n_ ? static_cast<double>(min_.count()) / 1e6 : 0.0; }
   double max_ms() const { return n_ ? static_cast<double>(max_.count()) / 1e6 : 0.0; }
-  // Upper edge of the histogram bin holding the q-quantile (0 < q <= 1).
+  // The q-quantile (0 < q <= 1) from the histogram, for the loop's p99. The exact quantile is
+  // taken by nearest rank: the k-th smallest sample, k = ceil(q·count()). Reported is the upper
+  // edge of the kBinWidth (0.1 ms) bin holding it, so the value is biased upwards by at most one
+  // bin: exact < quantile_ms(q) <= exact + 0.1 ms (a sample on a bin edge belongs to the bin
+  // above it). Samples of 999.9 ms and more share the last bin, which has no upper edge: a
+  // quantile that falls there is reported as max_ms(), still >= the exact quantile but without
+  // the 0.1 ms resolution. 0 when there are no samples.
   double quantile_ms(double q) const;
 
  private:
