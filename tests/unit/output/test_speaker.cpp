@@ -207,13 +207,19 @@ TEST(Speaker, RejectsWhatDoesNotFitAndStopsPromptly) {
   for (int k = 0; k < 10; ++k) accepted += sp.say("excuse me", static_cast<std::uint32_t>(k));
   EXPECT_LE(accepted, 4);
   EXPECT_GE(sp.stats().rejected, 2u + 6u);
+  // Mid-utterance: the first one is synthesised and written, the worker is in its paced wait
+  // (as long as the audio, ≈ 0.6 s).
+  const Nanos give_up = clock.now() + std::chrono::seconds(20);
+  while (sp.stats().spoken == 0 && clock.now() < give_up)
+    clock.sleep_until(clock.now() + std::chrono::milliseconds(1));
+  ASSERT_GE(sp.stats().spoken, 1u) << "nothing spoken within 20 s";
   const Nanos t0 = clock.now();
-  clock.sleep_until(t0 + std::chrono::milliseconds(100));
-  sp.stop();  // mid-utterance: the paced wait ends at once; queued ones are dropped
+  sp.stop();  // the paced wait ends at once; queued ones are dropped
   EXPECT_LT(to_seconds(clock.now() - t0), 1.0);
   UtteranceResult r;
   int results = 0;
   while (sp.poll(r)) ++results;
+  EXPECT_GE(results, 1);  // the one in progress finished and reported
   EXPECT_LE(results, accepted);
 }
 

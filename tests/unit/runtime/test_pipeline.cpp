@@ -132,7 +132,18 @@ TEST(Pipeline, StopIsPromptEvenWhenEveryThreadIsIdle) {
   SteadyClock clock;
   Pipeline p(QueueConfig{}, Components{}, clock);
   p.start_threads();
-  std::this_thread::sleep_for(20ms);
+  // Every worker idle: it has stepped (found nothing) and come back from a wait on its bell at
+  // least once, so it is in its idle cycle, sleeping on the bell.
+  const auto all_idle = [&] {
+    for (std::size_t i = 0; i < Pipeline::kStages; ++i)
+      if (p.worker(i)->steps() < 2) return false;
+    return true;
+  };
+  const auto give_up = std::chrono::steady_clock::now() + 10s;
+  while (!all_idle() && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(1ms);
+  ASSERT_TRUE(all_idle()) << "the workers did not go idle within 10 s";
+  for (std::size_t i = 0; i < Pipeline::kStages; ++i) EXPECT_EQ(p.worker(i)->items(), 0u);
   const auto t0 = std::chrono::steady_clock::now();
   p.stop_threads();
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 500ms);
@@ -143,7 +154,9 @@ TEST(Pipeline, AFailingDeviceIsCountedAndSurvived) {
   ThrowingLaser laser;
   Pipeline p(QueueConfig{}, Components{&laser, nullptr, nullptr, nullptr, nullptr}, clock);
   p.start_threads();
-  for (int i = 0; i < 200 && p.worker(0)->failures() < 2; ++i) std::this_thread::sleep_for(5ms);
+  const auto give_up = std::chrono::steady_clock::now() + 10s;
+  while (p.worker(0)->failures() < 2 && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(5ms);
   p.stop_threads();
   EXPECT_GE(p.worker(0)->failures(), 2u);  // it kept trying after the first failure
   EXPECT_GE(laser.calls.load(), 2);
