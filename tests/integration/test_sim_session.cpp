@@ -81,6 +81,11 @@ TrackError body_vs_truth(const std::vector<nlohmann::json>& ev) {
   for (const auto& e : ev)
     if (e["type"] == "truth") truth.emplace_back(e["t"].get<double>(), e["body"]);
   TrackError r;
+  if (truth.empty()) {
+    // Nothing to compare with (and no record to look up below): a failure, not a crash.
+    ADD_FAILURE() << "the record has no truth records";
+    return r;
+  }
   double se = 0, sa = 0;
   for (const auto& e : ev) {
     if (e["type"] != "body" || !e["target"].get<bool>()) continue;
