@@ -39,19 +39,37 @@ constexpr auto kPromptStop = 1s;  // the release binary's promise
 #endif
 
 
-// Waits until the session's record shows the loop running (its first `state` record), so a
-// signal hits a running session however slowly the binary starts (sanitizer builds).
-bool wait_until_running(const fs::path& events, std::chrono::milliseconds timeout) {
+// Waits until a line of the session's record contains `needle`.
+bool wait_for_line(const fs::path& events, const std::string& needle,
+                   std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
     std::ifstream in(events);
     std::string line;
     while (std::getline(in, line)) {
-      if (line.find("\"type\":\"state\"") != std::string::npos) return true;
+      if (line.find(needle) != std::string::npos) return true;
     }
     std::this_thread::sleep_for(20ms);
   }
   return false;
+}
+
+// Waits until the session's record shows the loop running (its first `state` record), so a
+// signal hits a running session however slowly the binary starts (sanitizer builds).
+bool wait_until_running(const fs::path& events, std::chrono::milliseconds timeout) {
+  return wait_for_line(events, "\"type\":\"state\"", timeout);
+}
+
+// A config whose observation lasts 0.5 s: the FSM, which runs on the loop, leaves OBSERVE 15 loop
+// periods after the first tick, and its `state` record says so.
+std::string short_observation_config(const std::string& dir) {
+  const std::string cfg = dir + "/observe.yaml";
+  std::ofstream(cfg) << "session: {observe_s: 0.5}\n";
+  return cfg;
+}
+// Waits until the loop has run through the observation (15 periods).
+bool wait_until_observed(const fs::path& events, std::chrono::milliseconds timeout) {
+  return wait_for_line(events, "\"from\":\"OBSERVE\"", timeout);
 }
 
 fs::path only_session(const std::string& log_dir) {
@@ -154,9 +172,11 @@ TEST(Daemon, FastSimulationWritesACompleteSessionFolder) {
 
 TEST(Daemon, SigtermEndsTheSessionWithinOneSecondWithTheRecordClosed) {
   test_support::TempDir dir;
-  Process p(kDaemon, {"--sim", "--duration", "60", "--log-dir", dir.path(), "--session", "s1"});
-  ASSERT_TRUE(wait_until_running(fs::path(dir.path()) / "s1" / "events.jsonl", 60s)) << p.err();
-  std::this_thread::sleep_for(300ms);
+  Process p(kDaemon, {"--sim", "--config", short_observation_config(dir.path()), "--duration",
+                      "60", "--log-dir", dir.path(), "--session", "s1"});
+  // Signalled with more than 5 ticks behind it: the loop has run through its 15-period
+  // observation.
+  ASSERT_TRUE(wait_until_observed(fs::path(dir.path()) / "s1" / "events.jsonl", 60s)) << p.err();
   const auto t0 = std::chrono::steady_clock::now();
   p.signal(SIGTERM);
   const int code = p.wait_exit(5s);
@@ -183,9 +203,10 @@ TEST(Daemon, SigintToo) {
 
 TEST(Daemon, SigkillLeavesOnlyCompleteRecords) {
   test_support::TempDir dir;
-  Process p(kDaemon, {"--sim", "--duration", "60", "--log-dir", dir.path(), "--session", "k"});
-  ASSERT_TRUE(wait_until_running(fs::path(dir.path()) / "k" / "events.jsonl", 60s)) << p.err();
-  std::this_thread::sleep_for(300ms);
+  Process p(kDaemon, {"--sim", "--config", short_observation_config(dir.path()), "--duration",
+                      "60", "--log-dir", dir.path(), "--session", "k"});
+  // Killed mid-session, with records written by the running loop behind it.
+  ASSERT_TRUE(wait_until_observed(fs::path(dir.path()) / "k" / "events.jsonl", 60s)) << p.err();
   p.signal(SIGKILL);
   EXPECT_EQ(p.wait_exit(5s), 128 + SIGKILL);
   std::ifstream in(fs::path(dir.path()) / "k" / "events.jsonl");
