@@ -80,6 +80,15 @@ Session run(const std::string& id, double duration_s, const std::vector<std::str
   return s;
 }
 
+// The lines of the session's operator.log that contain `what` (for failure messages).
+std::string log_lines(const Session& s, const std::string& what) {
+  std::ifstream in(s.folder / "operator.log");
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.find(what) != std::string::npos) out += line + "\n";
+  return out;
+}
+
 std::vector<json> of_type(const Session& s, const std::string& type) {
   std::vector<json> out;
   for (const auto& e : s.ev)
@@ -103,6 +112,29 @@ double sim_fault_time(const Session& s, const std::string& device, const std::st
   return 1e9;
 }
 
+// The loop kept ticking through every fault. Its deadlines run at 30 Hz from its first tick (the
+// FSM's first `state` record) to its last (session_end's t); TickLoop either ticks at a deadline
+// or, after an overrun, skips it and counts it in missed_ticks (it never bursts), so ticks plus
+// missed ticks follow from those two times — a deadline lost without a trace fails here. The
+// share of deadlines missed is what the machine did to the loop: a fault must not stall it (a
+// driver blocking the loop for one 2 s backoff alone would miss 60 ticks, 6 % of a 34 s
+// session), and what a busy machine does to the normally scheduled loop (the tests do not ask
+// for SCHED_FIFO) is a few delayed wake-ups: measured with the whole suite running in parallel
+// on two loaded cores, at most a few ticks per thousand. Under the sanitizers the loop's own
+// work is several times slower.
+void expect_loop_kept_its_period(const Session& s) {
+  const json& end = s.ev.back();
+  const auto first = first_after(s, "state", 0.0, [](const json&) { return true; });
+  ASSERT_TRUE(first) << "no state record: the loop never ticked";
+  const double ticks = end["ticks"].get<double>();
+  const double missed = end["missed_ticks"].get<double>();
+  const double deadlines = (end["t"].get<double>() - first->at("t").get<double>()) * 30.0 + 1.0;
+  EXPECT_NEAR(ticks + missed, deadlines, 2.0)
+      << ticks << " ticks + " << missed << " missed, " << deadlines << " deadlines";
+  EXPECT_LE(missed, deadlines * (kSlack > 1.0 ? 0.10 : 0.02))
+      << "overruns " << end["overruns"] << ", longest period " << end["period"]["max_ms"] << " ms";
+}
+
 // Nothing lost, the loop kept its period, the record ends properly.
 // `min_faults`: the faults the plan must at least give (a stop, or a garbage report, each).
 void expect_whole_record(const Session& s, std::uint64_t min_faults) {
@@ -117,9 +149,7 @@ void expect_whole_record(const Session& s, std::uint64_t min_faults) {
     if (f["recovered"] == false || f["what"] == "garbage") ++faults;
   EXPECT_EQ(end["faults"].get<std::uint64_t>(), faults);
   for (const auto& ls : of_type(s, "loop_stats")) EXPECT_EQ(ls["records_lost"], 0);
-  // The loop kept ticking through every fault: ticks ≈ duration × 30 Hz.
-  const double t_end = end["t"];
-  EXPECT_GE(end["ticks"].get<double>(), t_end * 30.0 * (kSlack > 1.0 ? 0.9 : 0.98));
+  expect_loop_kept_its_period(s);
 }
 
 // The record of a fault and its recovery for `device`: (start, recovered) records after t.
@@ -262,7 +292,15 @@ TEST(Faults, PtuUnplugSilenceAndGarbageHaltTheHeadAndTheLadderWaits) {
   ASSERT_TRUE(u) << "no unplugged fault/recovery pair";
   EXPECT_LT(u->down["t"].get<double>() - unplug, 0.8 * kSlack);
   EXPECT_GT(u->up["t"].get<double>(), replug);
-  EXPECT_LT(u->up["t"].get<double>() - replug, 3.0 * kSlack);
+  // The worst case follows from the driver's reconnect logic (PtuDriverOptions): after the loss
+  // it retries with a doubling backoff capped at reconnect_backoff_max (2 s), so the first
+  // attempt after the replug comes at most 2 s after it; that bring-up (the wake and its 0.1 s of
+  // quiet, then a handful of short exchanges at 9600 baud) takes a few tenths of a second. On a loaded machine that first
+  // bring-up can fail (a reply later than reply_timeout): the backoff doubles to its cap again and
+  // the next attempt comes 2 s later. Two capped backoffs plus a bring-up allowance of 1 s.
+  const double ptu_reconnect_bound_s = 2 * 2.0 + 1.0 * kSlack;
+  EXPECT_LT(u->up["t"].get<double>() - replug, ptu_reconnect_bound_s)
+      << "the [ptu] lines of operator.log:\n" << log_lines(s, "[ptu]");
   std::cout << "ptu unplug: noticed after " << u->down["t"].get<double>() - unplug
             << " s, up " << u->up["t"].get<double>() - replug << " s after the replug\n";
 
@@ -320,9 +358,40 @@ TEST(Faults, PtuUnplugSilenceAndGarbageHaltTheHeadAndTheLadderWaits) {
   }
 }
 
+// The records written so far: whole lines only (the daemon may be writing the next one).
+std::vector<json> records_so_far(const fs::path& file) {
+  const std::string text = test_support::slurp(file);
+  std::vector<json> out;
+  std::size_t pos = 0;
+  for (std::size_t nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1) {
+    json j = json::parse(text.substr(pos, nl - pos), nullptr, false);
+    if (!j.is_discarded()) out.push_back(std::move(j));
+  }
+  return out;
+}
+
+// Polls the record until a record satisfies `pred`; that record, or nullopt after `timeout`.
+template <class Pred>
+std::optional<json> wait_for_record(const fs::path& file, std::chrono::milliseconds timeout,
+                                    Pred pred) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    for (const auto& e : records_so_far(file))
+      if (pred(e)) return e;
+    if (std::chrono::steady_clock::now() > deadline) return std::nullopt;
+    std::this_thread::sleep_for(20ms);
+  }
+}
+
+double seconds_between(std::chrono::steady_clock::time_point a,
+                       std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
 TEST(Faults, AVanishedCameraIsAFaultRecordAndTheDaemonCarriesOn) {
   // The robot's daemon (not --sim) with its person camera on a network stream that goes away
-  // for 3 s; laser and PTU disabled, no forehead camera.
+  // until the daemon has recorded the fault, then comes back; laser and PTU disabled, no forehead
+  // camera.
   const unsigned short port = test_support::free_port();
   test_support::MjpegServer camera(port);
   ASSERT_TRUE(camera.start());
@@ -333,40 +402,73 @@ TEST(Faults, AVanishedCameraIsAFaultRecordAndTheDaemonCarriesOn) {
                      << "output:\n  eyes: {display: none}\n  speech: {playback: false}\n";
   const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/video.mjpg";
   Process p(kDaemon, {"--config", cfg, "--laser-port", "none", "--ptu-port", "none", "--camera",
-                      url, "--duration", "14", "--session", "cam"},
+                      url, "--duration", "20", "--session", "cam"},
             {}, dir.path());
   // Pull the camera once it delivers (the robot's start-up loads the vision models first, which
   // takes seconds under the sanitizers): the first `head` record says frames arrive.
   const fs::path events = fs::path(dir.path()) / "logs" / "cam" / "events.jsonl";
-  const auto give_up = std::chrono::steady_clock::now() + 60s;
-  bool delivering = false;
-  while (!delivering && std::chrono::steady_clock::now() < give_up) {
-    std::this_thread::sleep_for(100ms);
-    delivering = test_support::slurp(events).find(R"("type":"head")") != std::string::npos;
-  }
-  ASSERT_TRUE(delivering) << "no head record within 60 s";
-  std::this_thread::sleep_for(1s);
+  const auto is_camera_fault = [](const json& e, bool recovered) {
+    return e["type"] == "fault" && e["device"] == "camera" && e["recovered"] == recovered;
+  };
+  ASSERT_TRUE(wait_for_record(events, 60s, [](const json& e) { return e["type"] == "head"; }))
+      << "no head record within 60 s";
+  // A fault from before the pull (a stream that stalled on a busy machine) is not this one: the
+  // loop stamps records with its tick time, so this one comes after the last tick on record now.
+  double t_before_pull = 0.0;
+  for (const auto& e : records_so_far(events))
+    if (e["type"] == "state" || e["type"] == "fault" || e["type"] == "hold")
+      t_before_pull = std::max(t_before_pull, e["t"].get<double>());
+  const auto stopped_at = std::chrono::steady_clock::now();
   camera.stop();
-  std::this_thread::sleep_for(3s);
+  // The daemon notices: the stream ends (or its 2 s read timeout passes), the loop records it.
+  const auto down = wait_for_record(events, 15s, [&](const json& e) {
+    return is_camera_fault(e, false) && e["t"].get<double>() > t_before_pull;
+  });
+  const auto down_seen_at = std::chrono::steady_clock::now();
+  ASSERT_TRUE(down) << "no camera fault record within 15 s of pulling the stream";
+  EXPECT_EQ(down->at("what"), "silent");  // a stream that stops delivering (not a /dev node)
   ASSERT_TRUE(camera.start()) << camera.error();
+  const auto restarted_at = std::chrono::steady_clock::now();
+  const double t_down = down->at("t").get<double>();
+  const auto up = wait_for_record(events, 15s, [&](const json& e) {
+    return is_camera_fault(e, true) && e["t"].get<double>() >= t_down;
+  });
+  const auto up_seen_at = std::chrono::steady_clock::now();
+  ASSERT_TRUE(up) << "no camera recovery record within 15 s of the stream coming back";
   ASSERT_EQ(p.wait_exit(90s), 0) << p.err();
+
   Session s;
   s.folder = fs::path(dir.path()) / "logs" / "cam";
   s.ev = read_events(s.folder / "events.jsonl");
   expect_whole_record(s, 1);
-  const auto c = fault_span(s, "camera", 0.0, "silent");
+  const auto c = fault_span(s, "camera", t_down, down->at("what").get<std::string>());
   ASSERT_TRUE(c) << "no camera fault/recovery pair";
+  EXPECT_EQ(c->down, *down);
+  EXPECT_EQ(c->up, *up);
+  // The outage as the daemon measured it (session clock) against what this test saw (the same
+  // monotonic clock): the fault was on record before the stream came back, and the recovery
+  // after it, so the daemon's outage spans at least restart − (fault seen) and at most
+  // (recovery seen) − (stream pulled). 5 ms: down_s is rounded to the millisecond.
   const double down_for = c->up["down_s"];
-  EXPECT_GT(down_for, 2.0);
-  EXPECT_LT(down_for, 3.0 + 3.0 * kSlack);
-  const auto hs = holds(s);
-  ASSERT_GE(hs.size(), 1u);
-  EXPECT_LE(hs[0].start, c->down["t"].get<double>() + 1e-6);
-  EXPECT_GE(hs[0].end, c->up["t"].get<double>());
+  EXPECT_NEAR(down_for, c->up["t"].get<double>() - t_down, 0.005);
+  EXPECT_GE(down_for, seconds_between(down_seen_at, restarted_at) - 0.005);
+  EXPECT_LE(down_for, seconds_between(stopped_at, up_seen_at) + 0.005);
+  // The camera's promise (CameraCapture): a stream that stops delivering is reopened every
+  // reconnect_interval_s (1 s); an open that finds the server back connects at once (it gives up
+  // only after its 2 s open timeout). So the recovery comes within 1 s + 2 s of the restart; the
+  // second allowed beyond that covers the loop's tick and the record reaching the file.
+  EXPECT_LT(seconds_between(restarted_at, up_seen_at), 1.0 + 2.0 + 1.0 * kSlack);
+  // While the camera was out the FSM held, from the fault to (at least) the recovery.
+  bool held = false;
+  for (const Hold& h : holds(s))
+    held = held || (h.start <= t_down + 1e-6 && h.end >= c->up["t"].get<double>());
+  EXPECT_TRUE(held) << "no hold brackets the camera outage " << t_down << "–" << c->up["t"];
   // Head observations (not visible: the image has no face) before and after the outage.
   EXPECT_TRUE(first_after(s, "head", c->up["t"].get<double>(), [](const json&) { return true; }))
       << "no head record after the camera came back";
-  std::cout << "camera: out for " << down_for << " s (3 s without the server)\n";
+  std::cout << "camera: out for " << down_for << " s; fault on record "
+            << seconds_between(stopped_at, down_seen_at) << " s after the pull, recovery "
+            << seconds_between(restarted_at, up_seen_at) << " s after the restart\n";
 }
 
 TEST(Faults, PlannedFaultsAreCheckedOnTheCommandLine) {
