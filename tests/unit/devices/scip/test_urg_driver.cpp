@@ -575,11 +575,17 @@ TEST(UrgEmulatorSchedule, ScheduledUnplugAndReplugAreSurvived) {
   emu.start();
   UrgDriver d(serial::make_serial_link(cfg.link_path, 19200), clock);
   LaserScan scan;
-  int scans = 0;
-  const Nanos t0 = clock.now();
-  while (clock.now() - t0 < 2500ms) {
-    if (d.read(scan, 200ms)) ++scans;
+  int scans_after_replug = 0;
+  // Read until the emulator has been through its schedule and the driver streams again (a few
+  // scans on the new connection), however long a busy machine takes; the deadline only ends a
+  // driver that never comes back.
+  const Nanos give_up = clock.now() + 20s;
+  while (clock.now() < give_up && scans_after_replug < 3) {
+    if (!d.read(scan, 200ms)) continue;
+    expect_scene_ranges(scene, scan);
+    if (emu.stats().replugs == 1 && d.stats().connects == 2) ++scans_after_replug;
   }
+  EXPECT_EQ(scans_after_replug, 3) << "not streaming again within 20 s";
   const auto e = emu.stats();
   EXPECT_EQ(e.unplugs, 1u);
   EXPECT_EQ(e.replugs, 1u);
@@ -587,7 +593,6 @@ TEST(UrgEmulatorSchedule, ScheduledUnplugAndReplugAreSurvived) {
   const auto s = d.stats();
   EXPECT_EQ(s.connects, 2u);
   EXPECT_EQ(s.reconnects, 1u);
-  EXPECT_GT(scans, 8);
   EXPECT_TRUE(d.connected());
 }
 
