@@ -16,13 +16,18 @@ function(eyecontact_module name)
   add_library(eyecontact::${name} ALIAS eyecontact_${name})
 endfunction()
 
-# eyecontact_test(NAME SOURCES... DEPENDS targets... [LABELS labels...] [TIMEOUT s] [COST c])
+# eyecontact_test(NAME SOURCES... DEPENDS targets... [LABELS labels...] [TIMEOUT s] [COST c]
+#                 [REALTIME_CASES gtest-filter])
 # A GoogleTest binary registered with CTest (each TEST a CTest case). Label `threaded` puts it in
 # the ThreadSanitizer run of .ci/run. COST (CTest's scheduling weight, default 0) starts the
 # binary's cases first under `ctest -j` on a machine without earlier timings: give it to binaries
 # whose cases run whole sessions in real time, so the longest ones do not start last.
+# REALTIME_CASES (a --gtest_filter pattern, `*` for all) names the cases that hold the wall clock
+# to tight bounds (a real-time session's ticks and fault recovery, a PTU move's duration): they
+# share the CTest resource lock `realtime`, so no two of them run at once; everything else runs
+# beside them.
 function(eyecontact_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT;COST" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;COST;REALTIME_CASES" "SOURCES;DEPENDS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE eyecontact_options ${ARG_DEPENDS} GTest::gtest_main GTest::gmock)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -43,8 +48,20 @@ function(eyecontact_test name)
   if(NOT ARG_COST)
     set(ARG_COST 0)
   endif()
-  gtest_discover_tests(${name}
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES LABELS ${label} TIMEOUT ${ARG_TIMEOUT} COST ${ARG_COST}
-    DISCOVERY_TIMEOUT 60)
+  if(NOT ARG_REALTIME_CASES STREQUAL "*")
+    set(filter "")
+    if(ARG_REALTIME_CASES)
+      set(filter TEST_FILTER "-${ARG_REALTIME_CASES}")
+    endif()
+    gtest_discover_tests(${name} ${filter}
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+      PROPERTIES LABELS ${label} TIMEOUT ${ARG_TIMEOUT} COST ${ARG_COST}
+      DISCOVERY_TIMEOUT 60)
+  endif()
+  if(ARG_REALTIME_CASES)
+    gtest_discover_tests(${name} TEST_FILTER "${ARG_REALTIME_CASES}"
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+      PROPERTIES LABELS ${label} TIMEOUT ${ARG_TIMEOUT} COST ${ARG_COST} RESOURCE_LOCK realtime
+      DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()

@@ -5,12 +5,13 @@
 # install_manifest.txt in the build tree: never at the same time.
 add_test(NAME install_tree
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-install-tree ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(install_tree PROPERTIES LABELS unit TIMEOUT 60 RESOURCE_LOCK install_manifest)
+set_tests_properties(install_tree PROPERTIES LABELS unit TIMEOUT 300 RESOURCE_LOCK install_manifest)
 
 # The DEB, made by cpack and read back with dpkg-deb.
 add_test(NAME deb_package
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-deb ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(deb_package PROPERTIES LABELS package TIMEOUT 60 SKIP_RETURN_CODE 77
+# cpack compresses the whole install tree: minutes, not seconds, beside other tests on 2 cores.
+set_tests_properties(deb_package PROPERTIES LABELS package TIMEOUT 300 SKIP_RETURN_CODE 77
                      RESOURCE_LOCK install_manifest)
 
 # The udev rules through udev's own parser (tools/verify-udev-rules says how, and what it cannot

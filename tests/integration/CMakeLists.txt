@@ -5,7 +5,8 @@ eyecontact_test(test_daemon
   DEPENDS nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   LABELS threaded integration
   TIMEOUT 300
-  COST 20)
+  COST 20
+  REALTIME_CASES "DaemonBehaviour.*:Daemon.Sigterm*:Daemon.SimulationTalksToEmulatedDevices*")
 target_compile_definitions(test_daemon PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")
 # Sanitized daemons run several times slower: time limits meant for the release binary scale.
 if(EYECONTACT_SANITIZE)
@@ -19,7 +20,8 @@ eyecontact_test(test_ops
   DEPENDS eyecontact::runtime nlohmann_json::nlohmann_json yaml-cpp
   LABELS threaded integration
   TIMEOUT 300
-  COST 20)
+  COST 20
+  REALTIME_CASES "CrashSafety.Sigterm*")
 target_compile_definitions(test_ops PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")
 if(EYECONTACT_SANITIZE)
   target_compile_definitions(test_ops PRIVATE EYECONTACT_SLOW_BUILD=1)
@@ -32,7 +34,8 @@ eyecontact_test(test_faults
   DEPENDS nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   LABELS threaded integration
   TIMEOUT 400
-  COST 40)
+  COST 40
+  REALTIME_CASES "Faults.PulledLaserCable*:Faults.PtuUnplug*:Faults.AVanishedCamera*")
 target_compile_definitions(test_faults PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")
 if(EYECONTACT_SANITIZE)
   target_compile_definitions(test_faults PRIVATE EYECONTACT_SLOW_BUILD=1)
@@ -46,7 +49,8 @@ if(NOT EYECONTACT_SANITIZE)
   add_test(NAME soak_short
     COMMAND ${PROJECT_SOURCE_DIR}/tools/soak --bin $<TARGET_FILE_DIR:eyecontactd> --minutes 2
             --faults --sample-s 2)
-  set_tests_properties(soak_short PROPERTIES LABELS "soak;integration" TIMEOUT 400 COST 1000)
+  set_tests_properties(soak_short PROPERTIES LABELS "soak;integration" TIMEOUT 400 COST 1000
+                       RESOURCE_LOCK realtime)
 endif()
 
 # The systemd unit, checked by systemd's own tools (skipped where systemd-analyze is missing).
@@ -104,7 +108,8 @@ eyecontact_test(test_sim_session
   DEPENDS eyecontact::behaviour nlohmann_json::nlohmann_json
   LABELS integration
   TIMEOUT 900
-  COST 30)
+  COST 30
+  REALTIME_CASES "RealTimeSim.*")
 target_compile_definitions(test_sim_session PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>"
                                             EYECONTACT_PATH="$<TARGET_FILE:eyecontact>")
 add_dependencies(test_sim_session eyecontactd eyecontact)

@@ -13,7 +13,8 @@ eyecontact_test(test_ptu_driver
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_ptu_driver.cpp
   DEPENDS eyecontact::devices
   LABELS threaded
-  TIMEOUT 300)
+  TIMEOUT 300
+  REALTIME_CASES "PtuDriver.HeadTurn*:PtuDriver.HeadShake*:PtuDriver.FeedbackIsAtLeast10Hz*")
 
 # `eyecontact emulate ptu` + `eyecontact probe ptu` as child processes.
 eyecontact_test(test_ptu_cli
