@@ -39,6 +39,12 @@ if(EYECONTACT_SANITIZE)
   target_compile_options(eyecontact_options INTERFACE
     -fsanitize=${EYECONTACT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(eyecontact_options INTERFACE -fsanitize=${EYECONTACT_SANITIZE})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 with the sanitizers' instrumentation at -O1 reports -Wmaybe-uninitialized inside
+    # libstdc++ (std::function in std::regex's state table) where nothing is uninitialised; the
+    # release build (-O2, no instrumentation) keeps the warning, so real cases are still caught.
+    target_compile_options(eyecontact_options INTERFACE -Wno-maybe-uninitialized)
+  endif()
   if(EYECONTACT_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12 warns that TSan does not model std::atomic_thread_fence, which Boost.Asio uses;
     # the fences sit beside real atomics there, so the warning is noise, not a race.
