@@ -6,7 +6,7 @@ eyecontact_test(test_daemon
   LABELS threaded integration
   TIMEOUT 300
   COST 20
-  REALTIME_CASES "DaemonBehaviour.*:Daemon.Sigterm*:Daemon.SimulationTalksToEmulatedDevices*")
+  REALTIME_CASES "DaemonBehaviour.*:Daemon.Sigterm*:Daemon.SigintToo:Daemon.SimulationTalksToEmulatedDevices*")
 target_compile_definitions(test_daemon PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")
 # Sanitized daemons run several times slower: time limits meant for the release binary scale.
 if(EYECONTACT_SANITIZE)

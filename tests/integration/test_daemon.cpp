@@ -196,7 +196,9 @@ TEST(Daemon, SigintToo) {
   Process p(kDaemon, {"--sim", "--duration", "60", "--log-dir", dir.path(), "--session", "s2"});
   ASSERT_TRUE(wait_until_running(fs::path(dir.path()) / "s2" / "events.jsonl", 60s)) << p.err();
   p.signal(SIGINT);
-  EXPECT_EQ(p.wait_exit(2s), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(p.wait_exit(30s), 0);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, kPromptStop);
   const auto events = read_events(fs::path(dir.path()) / "s2" / "events.jsonl");
   EXPECT_EQ(events.back()["reason"], "signal");
 }

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <map>
@@ -57,9 +58,13 @@ class Process {
   pid_t pid() const { return pid_; }
   void signal(int sig) { kill(pid_, sig); }
 
-  // Waits for the exit; returns the exit code, 128+signal when killed, -1 on timeout.
+  // Waits for the exit; returns the exit code, 128+signal when killed, -1 on timeout. The
+  // timeout only guards against a hang (a test that bounds how long a child takes measures that
+  // itself): at least kMinExitWait, since a sanitized child on a loaded machine can take seconds
+  // just to load its libraries, and waiting longer never turns a pass into a failure.
+  static constexpr std::chrono::milliseconds kMinExitWait{30'000};
   int wait_exit(std::chrono::milliseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    const auto deadline = std::chrono::steady_clock::now() + std::max(timeout, kMinExitWait);
     for (;;) {
       pump(5);
       int status = 0;

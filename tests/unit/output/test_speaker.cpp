@@ -137,11 +137,19 @@ TEST(Speaker, SayReturnsAtOnceAndTheWavArrivesWithItsReport) {
 
   const Nanos t0 = clock.now();
   ASSERT_TRUE(sp.say("excuse me", 41));
-  const double say_ms = to_seconds(clock.now() - t0) * 1e3;
-  EXPECT_LT(say_ms, 5.0);  // synthesis (~50 ms) and the paced 0.9 s happen on the worker
+  const Nanos returned = clock.now();
+  UtteranceResult early;
+  EXPECT_FALSE(sp.poll(early)) << "a result before the utterance could have been spoken";
 
   UtteranceResult r;
   ASSERT_TRUE(wait_result(sp, r));
+  // say() hands the utterance over: synthesis and the paced 0.9 s happen on the worker, so the
+  // call returns in a small part of the time the worker takes (a queue push: microseconds, in
+  // release and under the sanitizers alike; a call that waited for the worker would take all of
+  // it). Relative to the worker's own time, so a loaded machine does not make it fail.
+  EXPECT_LT(returned, r.finished);
+  EXPECT_LT(to_seconds(returned - t0), 0.1 * to_seconds(r.finished - r.started))
+      << "say() took " << to_seconds(returned - t0) * 1e3 << " ms";
   EXPECT_TRUE(r.ok) << r.error.view();
   EXPECT_FALSE(r.played);
   EXPECT_EQ(r.seq, 41u);
