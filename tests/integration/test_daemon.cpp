@@ -244,8 +244,10 @@ TEST(Daemon, TellsSystemdWhenReadyAndFeedsTheWatchdogFromTheLoop) {
   test_support::NotifySocket sock;
   Process p(kDaemon, {"--sim", "--duration", "1.5", "--log-dir", dir.path()},
             {{"NOTIFY_SOCKET", sock.path()}, {"WATCHDOG_USEC", "400000"}, {"WATCHDOG_PID", ""}});
-  EXPECT_TRUE(sock.wait_for("READY=1", 5s));
-  EXPECT_TRUE(sock.wait_for("WATCHDOG=1", 2s));
+  // Hang guards, not bounds: a sanitized daemon on a loaded machine takes seconds to load its
+  // libraries before it can say READY; the ping rate is what the rest of the test checks.
+  EXPECT_TRUE(sock.wait_for("READY=1", 60s));
+  EXPECT_TRUE(sock.wait_for("WATCHDOG=1", 10s));
   const auto rest = sock.read_all(1500ms);
   int pings = 0;
   for (const auto& m : rest) pings += m == "WATCHDOG=1";

@@ -42,7 +42,7 @@ TEST(PtuCli, EmulateThenProbeJsonMoveAndRefusal) {
   test_support::TempDir dir;
   const std::string link = dir.path() + "/ptu";
   Process emu(kEyecontact, {"emulate", "ptu", "--link", link, "--banner", "--homing-s", "0.3"});
-  ASSERT_TRUE(wait_for_path(link, 5s)) << emu.err();
+  ASSERT_TRUE(wait_for_path(link, 60s)) << emu.err();
 
   {
     Process probe(kEyecontact, {"probe", "ptu", "--port", link, "--json", "--startup-timeout", "10"});

@@ -47,7 +47,7 @@ TEST(UrgCli, ProbeReadsTheEmulatorAsJson) {
   // A body straight ahead: its b axis (0.15 m) faces the laser, so the front step sees 1.35 m
   // (with the default range noise: σ = 0.5 % of 1.35 m ≈ 7 mm).
   Process emu(kEyecontact, {"emulate", "urg", "--link", link, "--ellipse", "1.5,0,90,0.25,0.15"});
-  ASSERT_TRUE(wait_for_symlink(link, 5s));
+  ASSERT_TRUE(wait_for_symlink(link, 60s));
   const std::string out = dir.path() + "/probe.json";
   Process probe("/bin/sh",
                 to_file(out, {"probe", "laser", "--port", link, "--scans", "3", "--json"}));
@@ -87,7 +87,7 @@ TEST(UrgCli, ProbeSurvivesAFaultyEmulator) {
   const std::string link = dir.path() + "/laser";
   Process emu(kEyecontact, {"emulate", "urg", "--link", link, "--boot-scip2", "--bad-sum-every",
                             "64", "--garbage-prob", "0.2", "--seed", "3"});
-  ASSERT_TRUE(wait_for_symlink(link, 5s));
+  ASSERT_TRUE(wait_for_symlink(link, 60s));
   const std::string out = dir.path() + "/probe.json";
   Process probe("/bin/sh",
                 to_file(out, {"probe", "laser", "--port", link, "--scans", "4", "--json"}));
