@@ -242,9 +242,9 @@ TEST(Daemon, ReusedSessionIdIsRefusedAndUnwritableLogDirIsAClearError) {
 TEST(Daemon, TellsSystemdWhenReadyAndFeedsTheWatchdogFromTheLoop) {
   test_support::TempDir dir;
   test_support::NotifySocket sock;
-  // 5 s: under ThreadSanitizer on a loaded machine the start-up before READY can take most of a
+  // 10 s: under ThreadSanitizer on a loaded machine the start-up before READY can take most of a
   // shorter session, leaving the loop too few periods to ping in.
-  Process p(kDaemon, {"--sim", "--duration", "5", "--log-dir", dir.path()},
+  Process p(kDaemon, {"--sim", "--duration", "10", "--log-dir", dir.path()},
             {{"NOTIFY_SOCKET", sock.path()}, {"WATCHDOG_USEC", "400000"}, {"WATCHDOG_PID", ""}});
   // Hang guards, not bounds: a sanitized daemon on a loaded machine takes seconds to load its
   // libraries before it can say READY; the ping rate is what the rest of the test checks.
