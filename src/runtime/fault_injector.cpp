@@ -14,7 +14,7 @@ using namespace std::chrono_literals;
 using sim::PlannedFault;
 
 namespace {
-// What "garbage" means on each line (the emulators' own fault models, PROTOCOLS.md A10/B):
+// What "garbage" means on each line (the emulators' own fault models, docs/protocols.md A10/B):
 // noise lines before half the replies, and corrupt sums on some scan data lines.
 scip::UrgFaults laser_garbage() {
   scip::UrgFaults f;

@@ -17,7 +17,7 @@ LaserGeometry LaserGeometry::from(const BodyTrackerParams& p) {
 double LaserGeometry::rad_per_step() const { return 2.0 * kPi / steps_per_rev; }
 
 double LaserGeometry::step_to_rad(int step) const {
-  // URG-04LX: angle(step) = (step − AFRT)·2π/ARES, CCW seen from above (PROTOCOLS.md A8).
+  // URG-04LX: angle(step) = (step − AFRT)·2π/ARES, CCW seen from above (docs/protocols.md A8).
   return static_cast<double>(step - front_step) * rad_per_step();
 }
 

@@ -1,4 +1,4 @@
-// SCIP 2.0 decode cost (PROTOCOLS.md A7): a full URG-04LX MD block, 682 steps (44..725), 2137
+// SCIP 2.0 decode cost (docs/protocols.md A7): a full URG-04LX MD block, 682 steps (44..725), 2137
 // bytes. The laser thread does this 10 times a second; the budget is well under 20 µs.
 #include <benchmark/benchmark.h>
 

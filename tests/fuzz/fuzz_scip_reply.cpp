@@ -1,5 +1,5 @@
 // libFuzzer target: arbitrary bytes into every SCIP 2.0 parser of outside input
-// (PROTOCOLS.md A2..A7). Must never crash, hang or trip ASan/UBSan.
+// (docs/protocols.md A2..A7). Must never crash, hang or trip ASan/UBSan.
 #include <cstddef>
 #include <cstdint>
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// Test support for the BTM: ray-casts a URG-04LX scan (steps 44..725, PROTOCOLS.md A8) of
+// Test support for the BTM: ray-casts a URG-04LX scan (steps 44..725, docs/protocols.md A8) of
 // elliptic bodies in a rectangular room, with the sensor's range noise (datasheet: ±10 mm below
 // 1 m, ±1 % of the distance beyond). Deterministic per seed. Header-only so the simulator can
 // lift it later.

@@ -13,7 +13,7 @@
 namespace eyecontact {
 
 // One laser scan as the URG-04LX delivers it: a range per step, in millimetres; values 0..19 are
-// the sensor's error codes (PROTOCOLS.md A8), not distances.
+// the sensor's error codes (docs/protocols.md A8), not distances.
 struct LaserScan {
   static constexpr std::size_t kMaxSteps = 769;  // URG-04LX steps 0..768
   Nanos stamp{0};             // host time of the scan (sensor clock mapped to the host)

@@ -8,7 +8,7 @@
 // say() and poll() never block and never allocate (fixed-size slots in SPSC queues); start() and
 // stop() are for start-up and shutdown only.
 //
-// espeak-ng is initialised once per process (re-initialising it segfaults, ENV-NOTES) in
+// espeak-ng is initialised once per process (re-initialising espeak-ng 1.51 crashes it) in
 // synchronous mode: it renders into our buffer, we write the WAV ourselves and play the buffer
 // through ALSA. No sound device is normal weather on a development machine: one warning, then
 // WAV files only; nothing crashes. Every utterance reports an UtteranceResult, which the daemon

@@ -12,7 +12,7 @@ namespace eyecontact {
 struct BodyTrackerParams {
   // --- laser ------------------------------------------------------------------------------
   Pose2 laser_pose;                 // the laser in the room frame (SPEC "Geometry")
-  int laser_steps_per_rev = 1024;   // URG-04LX ARES (PROTOCOLS.md A8); driver reads PP
+  int laser_steps_per_rev = 1024;   // URG-04LX ARES (docs/protocols.md A8); driver reads PP
   int laser_front_step = 384;       // URG-04LX AFRT (A8)
   double laser_min_range_m = 0.020;  // DMIN: smaller values are error codes (A8)
   double laser_max_range_m = 5.6;    // DMAX (A6)

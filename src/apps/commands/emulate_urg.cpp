@@ -1,4 +1,4 @@
-// `eyecontact emulate urg --link PATH …`: a Hokuyo URG-04LX on a pseudo-terminal (PROTOCOLS.md
+// `eyecontact emulate urg --link PATH …`: a Hokuyo URG-04LX on a pseudo-terminal (docs/protocols.md
 // A10), for running the daemon, `probe laser` or a test without the robot. It sees a rectangular
 // room and the ellipses given on the command line or in a scene file, and injects the faults the
 // field reports (Part C): SCIP 1.1 boot, bad sums, dropped bytes, garbage, silence, unplug.

@@ -25,7 +25,7 @@ int Status::number() const {
   return (code[0] - '0') * 10 + (code[1] - '0');
 }
 
-// Ranges from PROTOCOLS.md A3.
+// Ranges from docs/protocols.md A3.
 StatusClass Status::classify() const {
   if (one_char) return StatusClass::kScip11;
   if (code[0] == '0' && is_upper(code[1])) return StatusClass::kRequestError;

@@ -1,5 +1,5 @@
 #pragma once
-// Real photos shipped by Debian packages (none has head-pose ground truth; see VISION.md §3).
+// Real photos shipped by Debian packages (none has head-pose ground truth).
 // tools/install-deps installs python3-skimage, python-matplotlib-data and opencv-doc.
 
 #include <gtest/gtest.h>

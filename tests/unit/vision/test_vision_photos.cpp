@@ -1,5 +1,5 @@
 // The HDTM/FDM pipeline (BlazeFace → dlib 68 → solvePnP) on real photos from Debian packages.
-// No photo has head-pose ground truth, so these test what must hold anyway (VISION.md §6):
+// No photo has head-pose ground truth, so these test what must hold anyway:
 // detection and its absence, mirror symmetry, in-plane rotation = camera roll, scale and crop
 // invariance with intrinsics that follow the image, and golden values against regressions.
 #include <gtest/gtest.h>

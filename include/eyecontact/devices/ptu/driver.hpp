@@ -1,5 +1,5 @@
 #pragma once
-// PtuDriver: the host side of a PTU-D46 on a serial line (PROTOCOLS.md Part B), implementing the
+// PtuDriver: the host side of a PTU-D46 on a serial line (docs/protocols.md Part B), implementing the
 // PanTiltUnit interface the daemon's ptu-driver thread calls. The bytes go through a
 // serial::Link (a real port, or a pty in tests), the protocol through the sans-IO host codec
 // (host_codec.hpp); this class owns only the dialogue policy: bring-up, transactions with

@@ -1,7 +1,7 @@
 #pragma once
 // PTU-D46 ASCII protocol vocabulary shared by both sides of the wire: the host codec (driver)
 // and the device codec + model (emulator). One command table, so the two sides cannot drift
-// apart. Byte-level facts: /work/shared/PROTOCOLS.md Part B ("B2" etc. below refer to it).
+// apart. Byte-level facts: /work/shared/docs/protocols.md Part B ("B2" etc. below refer to it).
 
 #include <cstdint>
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-// SCIP 2.0 character-level primitives: the line sum (PROTOCOLS.md A2) and the 2/3/4-character
+// SCIP 2.0 character-level primitives: the line sum (docs/protocols.md A2) and the 2/3/4-character
 // "6 bits + 0x30" encodings (A4). Pure, allocation-free, constexpr where it matters.
 
 #include <cstddef>

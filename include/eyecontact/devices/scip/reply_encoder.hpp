@@ -1,5 +1,5 @@
 #pragma once
-// Sensor side of SCIP 2.0 replies (PROTOCOLS.md A2, A6, A7): what the emulator writes. Every
+// Sensor side of SCIP 2.0 replies (docs/protocols.md A2, A6, A7): what the emulator writes. Every
 // function appends to `out` so a caller can build a whole burst in one preallocated string.
 
 #include <cstdint>

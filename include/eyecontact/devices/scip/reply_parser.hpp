@@ -1,5 +1,5 @@
 #pragma once
-// Host side of SCIP 2.0 replies (PROTOCOLS.md A2, A6, A7): a streaming, bounded, allocation-free
+// Host side of SCIP 2.0 replies (docs/protocols.md A2, A6, A7): a streaming, bounded, allocation-free
 // parser that turns arbitrary byte chunks into complete replies, and decoders for what they carry.
 //
 // Errors are values: a bad sum, a malformed status, an overlong line or text that belongs to no

@@ -1,5 +1,5 @@
 #pragma once
-// SCIP 2.0 requests (host → sensor), PROTOCOLS.md A2 and A5. The host side encodes them; the
+// SCIP 2.0 requests (host → sensor), docs/protocols.md A2 and A5. The host side encodes them; the
 // sensor side (the emulator) frames the incoming bytes into lines and parses them, answering
 // malformed ones with the status codes of A3.
 

@@ -1,5 +1,5 @@
 #pragma once
-// SCIP 2.0 status codes (PROTOCOLS.md A3): the 2-character code of every reply's second line,
+// SCIP 2.0 status codes (docs/protocols.md A3): the 2-character code of every reply's second line,
 // or the 1-character status of the SCIP 1.1 world (the "SCIP2.0" switch reply, the 'E' a SCIP 1.1
 // sensor answers to QT).
 

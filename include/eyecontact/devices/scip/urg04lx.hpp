@@ -1,6 +1,6 @@
 #pragma once
 // Hokuyo URG-04LX facts, named after the datasheet / the sensor's own PP reply
-// (PROTOCOLS.md A6, A8). Drivers should still read PP at start-up; these are the values an
+// (docs/protocols.md A6, A8). Drivers should still read PP at start-up; these are the values an
 // emulator reports and the defaults a driver falls back on.
 
 #include <chrono>

@@ -5,7 +5,7 @@
 // Threading: one thread calls connect()/read()/close() (the laser-capture thread); stats(),
 // connected() and the identity getters may be called from any thread (they return copies).
 //
-// What it does (PROTOCOLS.md A3, A9): QT mode probe (SCIP 1.1 → "SCIP2.0", TM adjust mode →
+// What it does (docs/protocols.md A3, A9): QT mode probe (SCIP 1.1 → "SCIP2.0", TM adjust mode →
 // "TM2", still streaming → QT and read up to 3 blocks, silence → next bit rate), PP/VV/II, an
 // optional TM0/TM1×n/TM2 clock calibration, then an MD stream. Device trouble is a value: bad
 // sums and garbage are counted and the scan dropped; unplug, EIO, ENOENT and silence lead to a

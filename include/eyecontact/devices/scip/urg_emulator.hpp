@@ -1,5 +1,5 @@
 #pragma once
-// UrgEmulator: the threaded shell around UrgModel (PROTOCOLS.md A10). It owns a PtyDevice (the
+// UrgEmulator: the threaded shell around UrgModel (docs/protocols.md A10). It owns a PtyDevice (the
 // emulated serial line, published as a symlink) and moves bytes between it and the model on a
 // real-time Clock, adding the link-level faults the model cannot express: the device node
 // disappearing (unplug, Part C #10) and coming back, and a sensor that goes silent.

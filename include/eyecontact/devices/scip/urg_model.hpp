@@ -1,6 +1,6 @@
 #pragma once
 // UrgModel: a deterministic model of a Hokuyo URG-04LX speaking SCIP 2.0 — the core of the laser
-// emulator (PROTOCOLS.md A10). Sans-IO and clock-free: the owner passes host bytes and the
+// emulator (docs/protocols.md A10). Sans-IO and clock-free: the owner passes host bytes and the
 // current time in, advances time, and takes the sensor's output bytes out. One thread at a time.
 //
 // Time model: the mirror turns continuously, one revolution per kUrg04lxScanPeriod since boot;

@@ -1,4 +1,4 @@
-// Byte-exact checks against the worked examples of PROTOCOLS.md A2/A3/A4.
+// Byte-exact checks against the worked examples of docs/protocols.md A2/A3/A4.
 #include <gtest/gtest.h>
 
 #include <random>

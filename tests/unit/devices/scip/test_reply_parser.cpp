@@ -1,4 +1,4 @@
-// Reply parsing and encoding (PROTOCOLS.md A2, A6, A7, A9): byte-exact examples, round trips,
+// Reply parsing and encoding (docs/protocols.md A2, A6, A7, A9): byte-exact examples, round trips,
 // chunked feeding and resynchronisation.
 #include <gtest/gtest.h>
 

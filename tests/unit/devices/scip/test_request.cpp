@@ -1,4 +1,4 @@
-// Requests: host-side encoding and sensor-side framing/parsing (PROTOCOLS.md A2, A3, A5).
+// Requests: host-side encoding and sensor-side framing/parsing (docs/protocols.md A2, A3, A5).
 #include <gtest/gtest.h>
 
 #include <stdexcept>

@@ -1,5 +1,5 @@
 // UrgDriver against UrgEmulator over real pseudo-terminals (no mocked transport): bring-up from
-// every start state the field reports (PROTOCOLS.md A3, Part C #1), scans carrying the scene's
+// every start state the field reports (docs/protocols.md A3, Part C #1), scans carrying the scene's
 // ranges, every injected fault counted and survived, reconnects after silence and unplug within
 // the backoff bound, the 24-bit timer wrap, and the raw capture.
 

@@ -1,4 +1,4 @@
-// UrgModel: the URG-04LX device model against the host-side parser (PROTOCOLS.md A3, A5, A7,
+// UrgModel: the URG-04LX device model against the host-side parser (docs/protocols.md A3, A5, A7,
 // A9, A10), including every fault knob.
 #include <gtest/gtest.h>
 
