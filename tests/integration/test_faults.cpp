@@ -35,6 +35,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using test_support::Process;
 using test_support::read_events;
+using test_support::records_so_far;
+using test_support::wait_for_record;
 
 const std::string kDaemon = EYECONTACTD_PATH;
 
@@ -355,31 +357,6 @@ TEST(Faults, PtuUnplugSilenceAndGarbageHaltTheHeadAndTheLadderWaits) {
             << "the hold " << h.start << "–" << h.end << " was counted as waiting";
       }
     }
-  }
-}
-
-// The records written so far: whole lines only (the daemon may be writing the next one).
-std::vector<json> records_so_far(const fs::path& file) {
-  const std::string text = test_support::slurp(file);
-  std::vector<json> out;
-  std::size_t pos = 0;
-  for (std::size_t nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1) {
-    json j = json::parse(text.substr(pos, nl - pos), nullptr, false);
-    if (!j.is_discarded()) out.push_back(std::move(j));
-  }
-  return out;
-}
-
-// Polls the record until a record satisfies `pred`; that record, or nullopt after `timeout`.
-template <class Pred>
-std::optional<json> wait_for_record(const fs::path& file, std::chrono::milliseconds timeout,
-                                    Pred pred) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  for (;;) {
-    for (const auto& e : records_so_far(file))
-      if (pred(e)) return e;
-    if (std::chrono::steady_clock::now() > deadline) return std::nullopt;
-    std::this_thread::sleep_for(20ms);
   }
 }
 

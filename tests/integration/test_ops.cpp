@@ -18,6 +18,7 @@
 
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/runtime/daemon.hpp"
+#include "test_support/events.hpp"
 #include "test_support/process.hpp"
 #include "test_support/sim_config.hpp"
 #include "test_support/temp_dir.hpp"
@@ -231,17 +232,7 @@ RecordFile read_record(const fs::path& file) {
   return r;
 }
 
-// Waits until a complete record satisfies `pred`.
-template <class Pred>
-bool wait_for_record(const fs::path& events, std::chrono::milliseconds timeout, Pred pred) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    for (const auto& e : read_record(events).records)
-      if (pred(e)) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return false;
-}
+using test_support::wait_for_record;  // until a complete record satisfies a predicate
 
 bool is_type(const nlohmann::json& e, const char* type) { return e["type"] == type; }
 
