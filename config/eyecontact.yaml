@@ -55,6 +55,14 @@ devices:                  # the serial devices; with --sim the daemon makes emul
   ptu:
     port: /dev/eyecontact-ptu     # absolute path or none
     baud: 9600                    # 1200 … 921600: the PTU-D46 factory rate is 9600
+    accel_deg_s2: 0               # 0 … 100000: acceleration set on both axes at bring-up
+                                  # (PA/TA); 0 = keep the unit's (factory 2000 pos/s², which is
+                                  # 103°/s² in half step). The unit's answer is checked.
+    base_speed_deg_s: 0           # 0 … 300: start/stop speed set at bring-up (PB/TB); 0 = keep
+                                  # the unit's (factory 1000 pos/s = 51°/s in half step).
+                                  # At each bring-up the daemon checks what HT, HS and AWAY can
+                                  # reach with the unit's figures (resolution, PU, PB, PA), warns
+                                  # for each it cannot, and writes them into session_start.
   capture: true           # keep laser.scip (the exact bytes the laser sent) and ptu.log
 
 body:                     # body tracking (BTM, paper §4.2): ellipse model + particle filter
@@ -169,6 +177,10 @@ sim:                      # used only with --sim
   room_depth_m: 4.0       # 1 … 20: the emulated room's walls, along x
   room_width_m: 5.0       # 1 … 20: along y, centred on the laser
   homing_s: 0.5           # 0 … 60: the PTU emulator's power-up homing time
+  ptu_step_mode: full     # full | half: the emulated PTU-D46-17's step mode. Full step is
+                          # 370.29"/position and reaches 298°/s within the factory PU of
+                          # 2902 pos/s (the paper's Table 1: 300°/s); half step, the factory
+                          # mode, is 185.14"/position and tops out at 149°/s
   paintings:              # P1–P7 on an arc around the seat, ~180° of the view (paper §6.2)
     distance_m: 2.0       # 0.5 … 10: from the participant's head
     height_m: 1.25        # 0.5 … 3: centre height, "just above the eye level"

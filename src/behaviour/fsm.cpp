@@ -110,6 +110,20 @@ void EcContext::end_action(std::string_view reason) {
   Record r(t_s(), "action");
   r.field("action", to_string(running.action)).field("phase", "end").field("reason", reason);
   r.field("seq", std::uint64_t{running.seq});
+  if (running.action == Action::HT || running.action == Action::HS ||
+      running.action == Action::AWAY) {
+    // What the head did, from the PTU feedback; null when nothing measured this action (no PTU,
+    // or the action ended before its first move was acknowledged).
+    const FsmInput::MotionMeasure& m = in.motion;
+    if (m.seq == running.seq && m.samples > 0) {
+      r.field("peak_speed_deg_s", rad_to_deg(m.peak_speed_rad_s), 1)
+          .field("swing_deg", rad_to_deg(m.swing_rad), 2)
+          .field("feedback_samples", std::uint64_t{m.samples});
+    } else {
+      r.null_field("peak_speed_deg_s").null_field("swing_deg").field("feedback_samples",
+                                                                      std::uint64_t{0});
+    }
+  }
   sink.submit(r);
 }
 

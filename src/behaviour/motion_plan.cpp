@@ -28,6 +28,7 @@ void MotionPlanner::start(const Command& c) {
   next_ = 0;
   in_flight_ = false;
   active_ = true;
+  meter_started_ = false;
 }
 
 void MotionPlanner::hold(PtuCommand& halt) {
@@ -65,6 +66,11 @@ bool MotionPlanner::tick(const PtuState* state, PtuCommand& out) {
   out.pan_rad = pan_[next_++];
   out.tilt_rad = 0.0;
   out.speed_rad_s = speed_rad_s_;
+  if (!meter_started_) {
+    out.start_meter = true;
+    meter_seq_ = out.seq;
+    meter_started_ = true;
+  }
   in_flight_ = true;
   return true;
 }

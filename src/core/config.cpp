@@ -30,6 +30,8 @@ constexpr std::array<std::pair<std::string_view, Situation>, 5> kSituations{{
 constexpr std::array<std::pair<std::string_view, Situation>, 4> kScriptedSituations{{
     {"CFOV", Situation::CFOV}, {"NPFOV", Situation::NPFOV}, {"FPFOV", Situation::FPFOV},
     {"OFOV", Situation::OFOV}}};
+constexpr std::array<std::pair<std::string_view, bool>, 2> kPtuStepModes{{
+    {"full", true}, {"half", false}}};
 constexpr std::array<std::pair<std::string_view, HeadInput>, 3> kHeadInputs{{
     {"camera", HeadInput::kCamera}, {"udp", HeadInput::kUdp}, {"none", HeadInput::kNone}}};
 constexpr std::array<std::pair<std::string_view, FaceDetectorKind>, 3> kFaceDetectors{{
@@ -226,15 +228,18 @@ void describe(V& v, Config& c) {
           "forehead camera relative to the head's pan frame");
   });
   v.section("devices", "the serial devices (a port of none disables the device)", [&] {
-    auto device = [&](const char* key, DeviceConfig& d, const char* doc) {
-      v.section(key, doc, [&] {
-        v.text("port", d.port, "device path, none, or tcp:HOST:PORT (laser only)",
-               check_port);
-        v.integer("baud", d.baud, 1200, 921600, "bit rate of the serial line");
-      });
+    auto line = [&](DeviceConfig& d) {
+      v.text("port", d.port, "device path, none, or tcp:HOST:PORT (laser only)", check_port);
+      v.integer("baud", d.baud, 1200, 921600, "bit rate of the serial line");
     };
-    device("laser", c.devices.laser, "Hokuyo URG-04LX (SCIP 2.0)");
-    device("ptu", c.devices.ptu, "Directed Perception PTU-D46");
+    v.section("laser", "Hokuyo URG-04LX (SCIP 2.0)", [&] { line(c.devices.laser); });
+    v.section("ptu", "Directed Perception PTU-D46", [&] {
+      line(c.devices.ptu);
+      v.angle_deg("accel_deg_s2", c.devices.ptu.accel_rad_s2, 0.0, 100000.0,
+                  "acceleration set on both axes at bring-up (PA/TA, deg/s^2); 0 = the unit's");
+      v.angle_deg("base_speed_deg_s", c.devices.ptu.base_speed_rad_s, 0.0, 300.0,
+                  "start/stop speed set at bring-up (PB/TB, deg/s); 0 = the unit's");
+    });
     v.boolean("capture", c.devices.capture, "keep laser.scip and ptu.log in the session folder");
   });
   v.section("body", "body tracking (BTM, paper §4.2)", [&] {
@@ -396,6 +401,8 @@ void describe(V& v, Config& c) {
     v.number("room_depth_m", c.sim.room_depth_m, 1.0, 20.0, "m", "emulated room, along x");
     v.number("room_width_m", c.sim.room_width_m, 1.0, 20.0, "m", "emulated room, along y");
     v.number("homing_s", c.sim.homing_s, 0.0, 60.0, "s", "PTU emulator power-up homing time");
+    v.choice("ptu_step_mode", c.sim.ptu_full_step, kPtuStepModes,
+             "step mode of the emulated PTU-D46-17 (full: up to 298 deg/s; half: 149 deg/s)");
     v.section("paintings", "P1-P7 on an arc around the seat (paper §6.2)", [&] {
       SimPaintingsConfig& pc = c.sim.paintings;
       v.number("distance_m", pc.distance_m, 0.5, 10.0, "m", "from the participant's head");

@@ -104,6 +104,12 @@ void Behaviour::tick(Nanos now, const WorldSnapshot& world, OperatorOverride op)
   in.gaze_crossing = world.gaze && world.gaze->crossing && now - world.gaze->stamp < kFreshGaze;
   if (world.ptu) in.pan_rad = world.ptu->pan_rad;
   in.motion_done_seq = planner_.done_seq();
+  if (world.ptu && planner_.meter_seq() != 0 && world.ptu->meter.seq == planner_.meter_seq()) {
+    in.motion.seq = planner_.plan_seq();
+    in.motion.samples = world.ptu->meter.samples;
+    in.motion.peak_speed_rad_s = world.ptu->meter.peak_speed_rad_s;
+    in.motion.swing_rad = world.ptu->meter.swing_rad();
+  }
   in.speech_done_seq = speech_done_seq_;
   in.op = op;
   in.hold = world.hold;

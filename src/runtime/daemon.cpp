@@ -16,6 +16,7 @@
 #include "eyecontact/core/version.hpp"
 #include "eyecontact/behaviour/method_table.hpp"
 #include "eyecontact/behaviour/srm.hpp"
+#include "eyecontact/devices/ptu/driver.hpp"
 #include "eyecontact/output/eye_display.hpp"
 #include "eyecontact/output/speaker.hpp"
 #include "eyecontact/runtime/behaviour.hpp"
@@ -119,6 +120,40 @@ void add_duration_stats(Record& r, const char* key, const DurationStats& d) {
       .end_object();
 }
 
+// How long the daemon waits for the PTU before its session starts: enough for the emulated
+// unit's homing (sim.homing_s) and a unit that has been on for a while; a unit still homing after
+// power-up comes up later, with its figures in the operator log only.
+constexpr Nanos kPtuBringUpBudget = 5s;
+
+// session_start's `ptu`: what the unit reported at bring-up (pan axis, degrees) and what each
+// configured head motion can reach on it (ptu/reach.hpp); null when no PTU was up.
+void add_ptu_fields(Record& r, const ptu::PtuDriver* driver) {
+  if (driver == nullptr || !driver->connected()) {
+    r.null_field("ptu");
+    return;
+  }
+  const ptu::PtuUnitInfo& u = driver->unit();
+  const double k = rad_to_deg(u.scale.pan.rad_per_pos);
+  r.begin_object("ptu")
+      .field("firmware", u.firmware)
+      .field("pan_resolution_arcsec", u.pan_resolution_arcsec, 4)
+      .field("pan_min_deg", u.pan_min_pos * k, 2)
+      .field("pan_max_deg", u.pan_max_pos * k, 2)
+      .field("pan_upper_speed_deg_s", u.pan_upper_speed_pos_s * k, 2)
+      .field("pan_base_speed_deg_s", u.pan_base_speed_pos_s * k, 2)
+      .field("pan_accel_deg_s2", u.pan_accel_pos_s2 * k, 1)
+      .begin_object("reach");
+  for (const ptu::MotionReach& m : driver->reach()) {
+    r.begin_object(m.name)
+        .field("speed_deg_s", rad_to_deg(m.speed_rad_s), 2)
+        .field("peak_speed_deg_s", rad_to_deg(m.peak_rad_s), 2)
+        .field("ramp_travel_deg", rad_to_deg(m.ramp_travel_rad), 2);
+    if (m.travel_rad > 0.0) r.field("swing_deg", rad_to_deg(m.travel_rad), 2);
+    r.field("reachable", m.reachable).end_object();
+  }
+  r.end_object().end_object();
+}
+
 }  // namespace
 
 int run_daemon(const DaemonOptions& o) {
@@ -217,11 +252,26 @@ int run_daemon(const DaemonOptions& o) {
     }
   }
 
-  // 4. Clocks and the experiment record.
+  // 4. Clocks, the devices (the PTU brought up, so that session_start can say what it can do),
+  // the experiment record.
   const bool fast = o.sim && o.fast;
   SteadyClock steady;
   VirtualClock virtual_clock;
   Clock& session_clock = fast ? static_cast<Clock&>(virtual_clock) : steady;
+  // Devices run on the steady clock: serial lines and emulators live in real time. In the fast
+  // lockstep simulation the same drivers talk to the device models in-process, on device clocks
+  // that follow the virtual session clock.
+  std::unique_ptr<Devices> devices;
+  try {
+    devices = fast ? std::make_unique<Devices>(cfg, o.sim, folder, virtual_clock, true)
+                   : std::make_unique<Devices>(cfg, o.sim, folder, steady);
+  } catch (const std::exception& e) {
+    log->critical("cannot set up the devices: {}", e.what());
+    logging::shutdown();
+    std::cerr << "eyecontactd: cannot set up the devices: " << e.what() << "\n";
+    return kExitCantCreate;
+  }
+  devices->bring_up_ptu(kPtuBringUpBudget);
   const Nanos origin = session_clock.now();
   std::unique_ptr<RecordWriter> records;
   try {
@@ -269,26 +319,11 @@ int run_daemon(const DaemonOptions& o) {
         .field("duration_s", cfg.session.duration_s)
         .field("observe_s", cfg.session.observe_s)
         .field("config_source", source);
+    add_ptu_fields(r, devices->ptu_driver());
     records->submit(r);
   }
 
   // 5. Threads.
-  // Devices run on the steady clock: serial lines and emulators live in real time. In the fast
-  // lockstep simulation the same drivers talk to the device models in-process, on device clocks
-  // that follow the virtual session clock.
-  std::unique_ptr<Devices> devices;
-  {
-    try {
-      devices = fast ? std::make_unique<Devices>(cfg, o.sim, folder, virtual_clock, true)
-                     : std::make_unique<Devices>(cfg, o.sim, folder, steady);
-    } catch (const std::exception& e) {
-      log->critical("cannot set up the devices: {}", e.what());
-      records->stop();
-      logging::shutdown();
-      std::cerr << "eyecontactd: cannot set up the devices: " << e.what() << "\n";
-      return kExitCantCreate;
-    }
-  }
   // SRM (its own thread), speech and eyes (their own threads; not in fast lockstep, where
   // speech is synthesised in the loop and the eyes are off).
   Srm srm(srm_params_from(cfg));

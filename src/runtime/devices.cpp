@@ -73,6 +73,23 @@ BodyTrackerParams tracker_params(const Config& c) {
   return p;
 }
 
+// The simulated lab's PTU: a PTU-D46-17 in the configured step mode (sim.ptu_step_mode).
+ptu::Params sim_ptu_params(const Config& c) {
+  const ptu::StepMode mode = c.sim.ptu_full_step ? ptu::StepMode::kFull : ptu::StepMode::kHalf;
+  ptu::Params p;
+  p.pan = ptu::d46_17_axis(ptu::Axis::kPan, mode);
+  p.tilt = ptu::d46_17_axis(ptu::Axis::kTilt, mode);
+  p.power_up_homing = from_seconds(c.sim.homing_s);
+  return p;
+}
+
+// The head motions of the method (behaviour.*, paper §4.3) whose reach the PTU driver checks.
+std::vector<ptu::MotionCheck> motion_checks(const Config& c) {
+  return {{"HT", c.behaviour.ht_speed_rad_s, 0.0},
+          {"HS", c.behaviour.hs_speed_rad_s, 2.0 * c.behaviour.hs_amplitude_rad},
+          {"AWAY", c.behaviour.away_speed_rad_s, 0.0}};
+}
+
 }  // namespace
 
 Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder, Clock& clock,
@@ -91,9 +108,7 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
     um.seed = c.sim.seed;
     um.boot_time = clock.now();
     urg_model_ = std::make_unique<scip::UrgModel>(um, *scene_);
-    ptu::Params pp;
-    pp.power_up_homing = from_seconds(c.sim.homing_s);
-    ptu_model_ = std::make_unique<ptu::PtuModel>(pp, ptu::Faults{}, clock.now());
+    ptu_model_ = std::make_unique<ptu::PtuModel>(sim_ptu_params(c), ptu::Faults{}, clock.now());
     laser_port_ = "in-process URG-04LX model";
     ptu_port_ = "in-process PTU-D46 model";
     laser_link = std::make_unique<serial::ModelLink<scip::UrgModel>>(*urg_model_, *laser_clock_,
@@ -113,7 +128,7 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
     laser_emulator_->start();
     ptu::PtuEmulatorOptions pe;
     pe.link_path = ptu_port_;
-    pe.params.power_up_homing = from_seconds(c.sim.homing_s);
+    pe.params = sim_ptu_params(c);
     ptu_emulator_ = std::make_unique<ptu::PtuEmulator>(pe, clock);
   }
   if (laser_port_ != "none") {
@@ -126,6 +141,9 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
   if (ptu_port_ != "none") {
     ptu::PtuDriverOptions po;
     if (c.devices.capture) po.capture_path = (folder / "ptu.log").string();
+    po.accel_rad_s2 = c.devices.ptu.accel_rad_s2;
+    po.base_speed_rad_s = c.devices.ptu.base_speed_rad_s;
+    po.motion_checks = motion_checks(c);
     if (!ptu_link) ptu_link = make_link(ptu_port_, c.devices.ptu.baud);
     ptu_ = std::make_unique<ptu::PtuDriver>(std::move(ptu_link), ptu_clock_ ? *ptu_clock_ : clock,
                                             po);
@@ -155,6 +173,8 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
       gaze_ = std::make_unique<vision::ForeheadGazeSource>(c, clock);
   }
 }
+
+bool Devices::bring_up_ptu(Nanos budget) { return ptu_ && ptu_->bring_up(budget); }
 
 void Devices::attach_gaze(LatestBox<GazeObservation>& gaze) {
   if (gaze_) gaze_->start(gaze);

@@ -363,6 +363,7 @@ TEST(DaemonBehaviour, LadderDrivesThePtuEmulatorSpeaksAndBlinks) {
                      << "behaviour: {response_wait_s: 1.0, methods_file: " << methods << "}\n"
                      << "output:\n  eyes: {display: none, record_video: true}\n"
                      << "  speech: {playback: false}\n"
+                     << "devices: {ptu: {accel_deg_s2: 2000}}\n"  // as config/sim.yaml
                      << "sim:\n  homing_s: 0.2\n  situation: NPFOV\n"
                      << test_support::never_answering_response();  // every rung runs
   Process p(kDaemon, {"--sim", "--config", cfg, "--duration", "22", "--session", "b"});
@@ -410,15 +411,42 @@ TEST(DaemonBehaviour, LadderDrivesThePtuEmulatorSpeaksAndBlinks) {
   }
   EXPECT_NEAR(hi, hs_centre_deg + 30.0, 1.0);
   EXPECT_NEAR(lo, hs_centre_deg - 30.0, 1.0);
-  // ... and the PTU-D46 bytes: HT at 120°/s (2333 positions/s at 185.1428″), the shake's three
-  // waypoints in order (±583 positions around the centre), home at the end.
+  // What the PTU feedback measured, in each head action's end record: HT at 120°/s ± 10 %, the
+  // shake's 60° swing at ≥ 220°/s (the simulated lab's unit is a full-step PTU-D46-17 at
+  // 2000°/s², configured like the paper's head).
+  int measured = 0;
+  for (const auto& e : events) {
+    if (e["type"] != "action" || e["phase"] != "end") continue;
+    if (e["action"] == "HT") {
+      EXPECT_NEAR(e["peak_speed_deg_s"].get<double>(), 120.0, 12.0) << e.dump();
+      ++measured;
+    }
+    if (e["action"] == "HS") {
+      EXPECT_GE(e["peak_speed_deg_s"].get<double>(), 220.0) << e.dump();
+      EXPECT_NEAR(e["swing_deg"].get<double>(), 60.0, 5.0) << e.dump();
+      EXPECT_GT(e["feedback_samples"].get<int>(), 10) << e.dump();
+      ++measured;
+    }
+  }
+  EXPECT_EQ(measured, 2);
+
+  // ... and the PTU-D46 bytes, in the positions of the resolution the unit reported
+  // (session_start.ptu): HT at 120°/s, the shake's three waypoints in order (±30° around the
+  // centre), home at the end.
+  ASSERT_TRUE(events.front()["ptu"].is_object()) << events.front().dump();
+  const double arcsec = events.front()["ptu"]["pan_resolution_arcsec"].get<double>();
+  EXPECT_NEAR(arcsec, 370.2857, 0.001);  // full step
   std::ifstream ptu_log(folder / "ptu.log");
   const std::string dialogue((std::istreambuf_iterator<char>(ptu_log)),
                              std::istreambuf_iterator<char>());
-  EXPECT_NE(dialogue.find("> ps2333 ts2333 pp"), std::string::npos);
-  const long centre = std::lround(hs_centre_deg * 3600.0 / 185.1428);
-  const auto a = dialogue.find("pp" + std::to_string(centre + 583));
-  const auto b = dialogue.find("pp" + std::to_string(centre - 583), a);
+  const long ht_pos_s = std::lround(120.0 * 3600.0 / arcsec);
+  EXPECT_NE(dialogue.find("> ps" + std::to_string(ht_pos_s) + " ts" + std::to_string(ht_pos_s) +
+                          " pp"),
+            std::string::npos);
+  const long centre = std::lround(hs_centre_deg * 3600.0 / arcsec);
+  const long amp = std::lround(30.0 * 3600.0 / arcsec);
+  const auto a = dialogue.find("pp" + std::to_string(centre + amp));
+  const auto b = dialogue.find("pp" + std::to_string(centre - amp), a);
   const auto c = dialogue.find("pp" + std::to_string(centre) + " ", b);
   EXPECT_NE(a, std::string::npos) << dialogue.substr(0, 2000);
   EXPECT_NE(b, std::string::npos);

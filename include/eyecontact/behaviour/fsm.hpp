@@ -94,6 +94,14 @@ struct FsmInput {
   bool gaze_crossing = false;                   // FDM: "a face looks at me"
   double pan_rad = 0.0;                         // measured pan (HS is centred here)
   std::uint32_t motion_done_seq = 0;  // last HT/HS/AWAY command seq the PTU has completed
+  // The PTU feedback's measure of a head action (PtuMeter): `seq` is the HT/HS/AWAY command it
+  // measures (0 = none). Written into the action's `end` record.
+  struct MotionMeasure {
+    std::uint32_t seq = 0;
+    std::uint32_t samples = 0;
+    double peak_speed_rad_s = 0.0;
+    double swing_rad = 0.0;
+  } motion;
   std::uint32_t speech_done_seq = 0;  // last RT command seq whose utterance has finished
   OperatorOverride op = OperatorOverride::kNone;
   // A device the episode needs is down or has just had a fault (devices/fault_monitor.hpp):

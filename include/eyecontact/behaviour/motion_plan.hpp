@@ -54,6 +54,11 @@ class MotionPlanner {
   // unit's own limits).
   std::uint64_t short_stops() const { return short_stops_; }
   double waypoint_pan_rad(std::size_t i) const { return pan_[i]; }
+  // The plan's first PtuCommand starts the driver's motion meter (PtuCommand::start_meter): the
+  // meter in a PtuState measures this plan when its seq is meter_seq() (0 before any plan).
+  std::uint32_t meter_seq() const { return meter_seq_; }
+  // The FSM seq of the plan started last.
+  std::uint32_t plan_seq() const { return fsm_seq_; }
 
  private:
   static constexpr std::size_t kMaxWaypoints = 3;
@@ -71,6 +76,8 @@ class MotionPlanner {
   std::uint32_t ptu_seq_ = 0;  // seq of the PtuCommand in flight (the planner's own counter)
   std::uint32_t next_ptu_seq_ = 1;
   std::uint64_t short_stops_ = 0;
+  std::uint32_t meter_seq_ = 0;
+  bool meter_started_ = false;
 };
 
 }  // namespace eyecontact

@@ -74,9 +74,15 @@ struct DeviceConfig {
   std::string port;
   int baud = 0;
 };
+// The PTU's motion settings, set on the unit at each bring-up (PA/TA, PB/TB); 0 = keep the
+// unit's own (docs/protocols.md B7: factory 2000 pos/s², 1000 pos/s).
+struct PtuDeviceConfig : DeviceConfig {
+  double accel_rad_s2 = 0.0;
+  double base_speed_rad_s = 0.0;
+};
 struct DevicesConfig {
   DeviceConfig laser{"/dev/eyecontact-laser", 115200};  // URG-04LX; "tcp:HOST:PORT" for Ethernet
-  DeviceConfig ptu{"/dev/eyecontact-ptu", 9600};        // PTU-D46 factory rate (PROTOCOLS B1)
+  PtuDeviceConfig ptu{{"/dev/eyecontact-ptu", 9600}};   // PTU-D46 factory rate (docs/protocols.md B1)
   bool capture = true;  // laser.scip and ptu.log in the session folder
 };
 
@@ -270,6 +276,9 @@ struct SimConfig {
   double room_depth_m = 4.0;  // walls of the emulated room, centred on the laser's y
   double room_width_m = 5.0;
   double homing_s = 0.5;      // PTU emulator power-up homing time
+  // The emulated PTU-D46-17's step mode: full step reaches the paper's 300°/s (Table 1) within
+  // the factory PU of 2902 pos/s; half step, the factory mode, tops out at ≈ 149°/s.
+  bool ptu_full_step = true;
   SimPaintingsConfig paintings;
   SimParticipantConfig participant;
   SimResponseConfig response;

@@ -81,6 +81,21 @@ struct PtuCommand {
   double pan_rad = 0.0;
   double tilt_rad = 0.0;
   double speed_rad_s = 0.0;
+  // Starts the motion meter (PtuMeter) at this command: the first move of a head action.
+  bool start_meter = false;
+};
+
+// The head motion as the PTU feedback measured it, from the command that started the meter
+// (PtuCommand::start_meter) to now: the pan's extremes and its peak speed, each speed taken over
+// at least PtuMeter::kMinSpan of feedback so one late sample cannot fake a burst.
+struct PtuMeter {
+  static constexpr Nanos kMinSpan = std::chrono::milliseconds(60);
+  std::uint32_t seq = 0;          // the PtuCommand that started it (0 = none yet)
+  std::uint32_t samples = 0;      // feedback samples since
+  double pan_min_rad = 0.0;
+  double pan_max_rad = 0.0;
+  double peak_speed_rad_s = 0.0;  // |pan speed|, the highest so far
+  double swing_rad() const { return pan_max_rad - pan_min_rad; }
 };
 
 // What the PTU driver reports back.
@@ -91,6 +106,7 @@ struct PtuState {
   double pan_rad = 0.0;
   double tilt_rad = 0.0;
   std::uint32_t last_seq = 0;  // last command the unit acknowledged
+  PtuMeter meter;
 };
 
 }  // namespace eyecontact

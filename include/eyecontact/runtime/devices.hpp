@@ -72,6 +72,14 @@ class Devices {
   // Ends the plan (a running fault ends: the emulated device comes back); idempotent. Call it
   // before the record writer stops.
   void stop_faults();
+  // Before the session starts (no stage thread runs yet): brings the PTU up for at most
+  // `budget`, so that session_start can say what the unit reported and what the configured head
+  // motions can reach on it. False without a PTU or when it is not up by then (its driver keeps
+  // trying once the ptu-driver stage runs).
+  bool bring_up_ptu(Nanos budget);
+  // The PTU as its driver found it at the last bring-up, with the reach of HT, HS and AWAY;
+  // null without a PTU or before it came up. Only while no stage thread runs.
+  const ptu::PtuDriver* ptu_driver() const { return ptu_.get(); }
   // The FDM, null when there is none (for stats).
   const vision::ForeheadGazeSource* gaze_source() const { return gaze_.get(); }
 

@@ -2,6 +2,7 @@
 // working on the robot software without the robot. Runs until SIGINT/SIGTERM; the symlink is
 // removed on exit.
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -29,12 +30,27 @@ struct EmulatePtuFlags {
   std::optional<double> unplug_after_s;
   double replug_after_s = 1.0;
   std::uint64_t seed = 1;
+  std::string step_mode = "half";
+  std::optional<std::int32_t> upper_speed_pos_s;
 };
 
 int run_emulate_ptu(const EmulatePtuFlags& f) {
   using eyecontact::from_seconds;
   eyecontact::ptu::PtuEmulatorOptions o;
   o.link_path = f.link;
+  const auto mode =
+      f.step_mode == "full" ? eyecontact::ptu::StepMode::kFull : eyecontact::ptu::StepMode::kHalf;
+  o.params.pan = eyecontact::ptu::d46_17_axis(eyecontact::ptu::Axis::kPan, mode);
+  o.params.tilt = eyecontact::ptu::d46_17_axis(eyecontact::ptu::Axis::kTilt, mode);
+  if (f.upper_speed_pos_s) {
+    // A unit whose speed bound is lower (another model or gearing): PU as found and its ceiling.
+    for (auto* axis : {&o.params.pan, &o.params.tilt}) {
+      axis->upper_speed_pos_s = axis->speed_ceiling_pos_s = *f.upper_speed_pos_s;
+      axis->base_speed_pos_s = std::min(axis->base_speed_pos_s, *f.upper_speed_pos_s);
+      axis->speed_pos_s = std::min(axis->speed_pos_s, *f.upper_speed_pos_s);
+      axis->lower_speed_pos_s = std::min(axis->lower_speed_pos_s, *f.upper_speed_pos_s);
+    }
+  }
   o.params.power_up_banner = f.banner;
   o.params.power_up_homing = from_seconds(f.homing_s);
   o.faults.seed = f.seed;
@@ -89,5 +105,12 @@ EYECONTACT_COMMAND(add_emulate_ptu) {
                   "plug it back S seconds after the unplug (default 1)")
       ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--seed", f.seed, "seed of the fault generator");
+  cmd->add_option("--step-mode", f.step_mode,
+                  "step mode of the emulated PTU-D46-17: half (factory: 185.1428\"/position, up to "
+                  "149 deg/s) or full (370.2857\"/position, up to 298 deg/s)")
+      ->check(CLI::IsMember({"half", "full"}));
+  cmd->add_option("--upper-speed-pos-s", f.upper_speed_pos_s,
+                  "the unit's upper speed bound PU and its ceiling, positions/s (factory 2902)")
+      ->check(CLI::Range(1, 100000));
   cmd->callback([&ctx] { ctx.exit_code = run_emulate_ptu(f); });
 }

@@ -28,6 +28,9 @@ constexpr milliseconds kResyncMax{500};
 // A move is reported as moving from the command until the feedback shows motion, for at most
 // this long (the first sample may come before the axis has left its position).
 constexpr Nanos kMoveStartGrace = std::chrono::milliseconds(300);
+// Away from the commanded target, the head has stopped once the feedback stood still this long
+// (at PL = 31 pos/s a position lasts 32 ms).
+constexpr Nanos kStillFor = std::chrono::milliseconds(100);
 // Feedback plausibility: a sample may not imply more than this factor over the unit's own PU/TU,
 // plus a few positions of slack (a dropped digit otherwise becomes a jump of the head).
 constexpr double kPlausibleSpeedFactor = 1.5;
@@ -228,6 +231,10 @@ void PtuDriver::resync() {
 }
 
 PtuDriver::Exchange PtuDriver::exchange(const std::vector<Request>& requests) {
+  return exchange(requests, options_.reply_timeout);
+}
+
+PtuDriver::Exchange PtuDriver::exchange(const std::vector<Request>& requests, Nanos reply_timeout) {
   Exchange ex;
   if (!pending_.empty()) {
     // A reply nobody asked for: the dialogue is out of step.
@@ -247,7 +254,7 @@ PtuDriver::Exchange PtuDriver::exchange(const std::vector<Request>& requests) {
     ex.outcome = Outcome::kLinkLost;
     return ex;
   }
-  Nanos deadline = clock_.now() + options_.reply_timeout;
+  Nanos deadline = clock_.now() + reply_timeout;
   std::size_t seen = 0;
   while (pending_.size() < requests.size()) {
     const Nanos now = clock_.now();
@@ -263,7 +270,7 @@ PtuDriver::Exchange PtuDriver::exchange(const std::vector<Request>& requests) {
     }
     if (pending_.size() > seen) {
       seen = pending_.size();
-      deadline = clock_.now() + options_.reply_timeout;  // each reply gets its own timeout
+      deadline = clock_.now() + reply_timeout;  // each reply gets its own timeout
     }
   }
   consecutive_timeouts_ = 0;
@@ -321,7 +328,9 @@ bool PtuDriver::query_unit(PtuUnitInfo& info) {
                                {Op::kPanMax, {}},         {Op::kTiltMin, {}},
                                {Op::kTiltMax, {}},        {Op::kPanLowerSpeed, {}},
                                {Op::kPanUpperSpeed, {}},  {Op::kTiltLowerSpeed, {}},
-                               {Op::kTiltUpperSpeed, {}}};
+                               {Op::kTiltUpperSpeed, {}}, {Op::kPanBaseSpeed, {}},
+                               {Op::kTiltBaseSpeed, {}},  {Op::kPanAccel, {}},
+                               {Op::kTiltAccel, {}}};
   std::optional<std::vector<double>> previous;
   for (int attempt = 0; attempt < kUnitQueryTries; ++attempt) {
     const Exchange ex = exchange(q);
@@ -350,15 +359,18 @@ bool PtuDriver::query_unit(PtuUnitInfo& info) {
     const auto tn = to_i32(values[4]), tx = to_i32(values[5]);
     const auto pl = to_i32(values[6]), pu = to_i32(values[7]);
     const auto tl = to_i32(values[8]), tu = to_i32(values[9]);
+    const auto pb = to_i32(values[10]), tb = to_i32(values[11]);
+    const auto pa = to_i32(values[12]), ta = to_i32(values[13]);
     const bool sane = std::isfinite(values[0]) && values[0] > 0.0 && std::isfinite(values[1]) &&
                       values[1] > 0.0 && pn && px && tn && tx && pl && pu && tl && tu &&
                       *pn < *px && *tn < *tx && *pl >= 0 && *pl <= *pu && *pu > 0 &&
-                      *tl >= 0 && *tl <= *tu && *tu > 0;
+                      *tl >= 0 && *tl <= *tu && *tu > 0 && pb && tb && pa && ta && *pb >= 0 &&
+                      *tb >= 0 && *pa > 0 && *ta > 0;
     if (!sane) {
       log()->warn("PTU reported implausible values (PR {} TR {} PN {} PX {} TN {} TX {} PL {} PU "
-                  "{} TL {} TU {}); asking again",
+                  "{} TL {} TU {} PB {} TB {} PA {} TA {}); asking again",
                   values[0], values[1], values[2], values[3], values[4], values[5], values[6],
-                  values[7], values[8], values[9]);
+                  values[7], values[8], values[9], values[10], values[11], values[12], values[13]);
       previous.reset();
       continue;
     }
@@ -372,6 +384,10 @@ bool PtuDriver::query_unit(PtuUnitInfo& info) {
     u.pan_upper_speed_pos_s = *pu;
     u.tilt_lower_speed_pos_s = *tl;
     u.tilt_upper_speed_pos_s = *tu;
+    u.pan_base_speed_pos_s = *pb;
+    u.tilt_base_speed_pos_s = *tb;
+    u.pan_accel_pos_s2 = *pa;
+    u.tilt_accel_pos_s2 = *ta;
     info = std::move(u);
     return true;
   }
@@ -417,16 +433,96 @@ bool PtuDriver::read_position(bool retry) {
   have_sample_ = true;
   last_sample_at_ = now;
   last_sample_asked_at_ = asked_at;
+  if (moved) last_motion_at_ = now;
   const bool at_target = pan_pos_ == pan_target_pos_ && tilt_pos_ == tilt_target_pos_;
   if (at_target) target_pending_ = false;
   const bool starting = target_pending_ && now - move_started_ < kMoveStartGrace;
   state_.stamp = now;
   state_.connected = true;
-  state_.moving = moved || starting;
+  // At the commanded target the move is over (the profile ends there). Elsewhere (a halt, a
+  // target the unit clamped) the head counts as moving until the feedback has stood still for
+  // kStillFor: polled fast, two samples of a slow axis can show the same position in motion.
+  state_.moving = !at_target && (moved || starting || now - last_motion_at_ < kStillFor);
   state_.pan_rad = unit_.scale.pan.to_rad(pan_pos_);
   state_.tilt_rad = unit_.scale.tilt.to_rad(tilt_pos_);
   ++stats_.feedback_samples;
+  // The unit took the sample somewhere between question and answer: the midpoint.
+  meter_sample(asked_at + (now - asked_at) / 2);
   return true;
+}
+
+void PtuDriver::meter_sample(Nanos t) {
+  meter_ring_[meter_ring_head_] = MeterSample{t, pan_pos_};
+  meter_ring_head_ = (meter_ring_head_ + 1) % meter_ring_.size();
+  meter_ring_n_ = std::min(meter_ring_n_ + 1, meter_ring_.size());
+  PtuMeter& m = state_.meter;
+  if (m.seq == 0) return;
+  ++m.samples;
+  m.pan_min_rad = std::min(m.pan_min_rad, state_.pan_rad);
+  m.pan_max_rad = std::max(m.pan_max_rad, state_.pan_rad);
+  // The newest older sample at least kMinSpan before this one.
+  for (std::size_t k = 1; k < meter_ring_n_; ++k) {
+    const MeterSample& old =
+        meter_ring_[(meter_ring_head_ + meter_ring_.size() - 1 - k) % meter_ring_.size()];
+    if (t - old.t < PtuMeter::kMinSpan) continue;
+    const double v = std::abs(unit_.scale.pan.to_rad(pan_pos_ - old.pan_pos)) / to_seconds(t - old.t);
+    m.peak_speed_rad_s = std::max(m.peak_speed_rad_s, v);
+    break;
+  }
+}
+
+bool PtuDriver::apply_motion_settings(PtuUnitInfo& info) {
+  // PA/TA, PB/TB from the config, in positions of each axis; sent only when the unit has other
+  // values (PA makes the unit recompute its ramp tables). Refusals are logged, not fatal: the
+  // figures read back below are what the head then moves by.
+  std::vector<Request> q;
+  q.reserve(4);  // (also keeps GCC 12's -Wstringop-overflow false positive away)
+  const auto want = [](double rad, const AxisScale& scale) {
+    return static_cast<std::int32_t>(std::clamp(std::round(scale.to_pos_exact(rad)), 0.0, 2e9));
+  };
+  if (options_.accel_rad_s2 > 0.0) {
+    const std::int32_t pa = std::max(1, want(options_.accel_rad_s2, info.scale.pan));
+    const std::int32_t ta = std::max(1, want(options_.accel_rad_s2, info.scale.tilt));
+    if (pa != info.pan_accel_pos_s2) q.push_back({Op::kPanAccel, pa});
+    if (ta != info.tilt_accel_pos_s2) q.push_back({Op::kTiltAccel, ta});
+  }
+  if (options_.base_speed_rad_s > 0.0) {
+    const std::int32_t pb = want(options_.base_speed_rad_s, info.scale.pan);
+    const std::int32_t tb = want(options_.base_speed_rad_s, info.scale.tilt);
+    if (pb != info.pan_base_speed_pos_s) q.push_back({Op::kPanBaseSpeed, pb});
+    if (tb != info.tilt_base_speed_pos_s) q.push_back({Op::kTiltBaseSpeed, tb});
+  }
+  if (q.empty()) return true;
+  const Exchange ex = exchange(q, options_.settings_reply_timeout);
+  if (ex.outcome != Outcome::kOk) {
+    resync();
+    return false;
+  }
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (ex.replies[i].kind == ReplyKind::kFailure)
+      log()->warn("PTU refused {}{} (devices.ptu): '! {}'; it keeps its own value",
+                  mnemonic(q[i].op), *q[i].value, ex.replies[i].text);
+  }
+  // Read back what the unit now has (a refused value kept the old one).
+  return query_unit(info);
+}
+
+void PtuDriver::check_reach() {
+  reach_.clear();
+  std::string warnings;
+  const AxisDynamics pan = unit_.pan_dynamics();
+  for (const MotionCheck& c : options_.motion_checks) {
+    reach_.push_back(ptu::reach(pan, c));
+    if (!reach_.back().reachable) warnings += describe(reach_.back(), pan) + "\n";
+  }
+  if (warnings == reach_logged_) return;
+  reach_logged_ = warnings;
+  std::string_view rest = warnings;
+  while (!rest.empty()) {
+    const auto nl = rest.find('\n');
+    log()->warn("PTU cannot move as configured: {}", rest.substr(0, nl));
+    rest.remove_prefix(nl + 1);
+  }
 }
 
 bool PtuDriver::bring_up_once() {
@@ -470,7 +566,9 @@ bool PtuDriver::bring_up_once() {
   }
   PtuUnitInfo info;
   if (!query_unit(info)) return false;
+  if (!apply_motion_settings(info)) return false;
   unit_ = std::move(info);
+  check_reach();
   have_sample_ = false;
   pan_speed_sent_.reset();
   tilt_speed_sent_.reset();
@@ -487,13 +585,16 @@ bool PtuDriver::bring_up_once() {
   state_.connected = true;
   next_feedback_ = clock_.now() + options_.feedback_period_idle;
   log()->info("PTU up on {}: '{}'; pan {:.4f}\"/pos [{}, {}] = [{:.1f}, {:.1f}] deg, tilt "
-              "{:.4f}\"/pos [{}, {}] = [{:.1f}, {:.1f}] deg; speed pan [{}, {}] tilt [{}, {}] pos/s",
+              "{:.4f}\"/pos [{}, {}] = [{:.1f}, {:.1f}] deg; speed pan [{}, {}] tilt [{}, {}] pos/s; "
+              "base pan {} tilt {} pos/s; accel pan {} tilt {} pos/s²",
               link_->describe(), unit_.firmware, unit_.pan_resolution_arcsec, unit_.pan_min_pos,
               unit_.pan_max_pos, rad_to_deg(unit_.pan_min_rad()), rad_to_deg(unit_.pan_max_rad()),
               unit_.tilt_resolution_arcsec, unit_.tilt_min_pos, unit_.tilt_max_pos,
               rad_to_deg(unit_.tilt_min_rad()), rad_to_deg(unit_.tilt_max_rad()),
               unit_.pan_lower_speed_pos_s, unit_.pan_upper_speed_pos_s,
-              unit_.tilt_lower_speed_pos_s, unit_.tilt_upper_speed_pos_s);
+              unit_.tilt_lower_speed_pos_s, unit_.tilt_upper_speed_pos_s,
+              unit_.pan_base_speed_pos_s, unit_.tilt_base_speed_pos_s, unit_.pan_accel_pos_s2,
+              unit_.tilt_accel_pos_s2);
   return true;
 }
 
@@ -517,6 +618,28 @@ bool PtuDriver::start() {
   log()->error("PTU on {} did not come up within {:.0f} s ({}); will keep trying",
                link_->describe(), to_seconds(options_.startup_timeout),
                last_error_.empty() ? "no proper answer" : last_error_);
+  next_reconnect_ = clock_.now() + backoff_;
+  return false;
+}
+
+bool PtuDriver::bring_up(Nanos budget) {
+  const Nanos t0 = clock_.now();
+  const Nanos deadline = t0 + budget;
+  while (true) {
+    if (bring_up_once()) {
+      ever_connected_ = true;
+      backoff_ = options_.reconnect_backoff_initial;
+      log()->info("PTU ready after {:.2f} s", to_seconds(clock_.now() - t0));
+      return true;
+    }
+    if (clock_.now() + options_.startup_retry >= deadline) break;
+    sleep_for(options_.startup_retry);
+  }
+  link_->close();
+  log()->info("PTU on {} not up within {:.1f} s ({}); the session starts and the driver keeps "
+              "trying",
+              link_->describe(), to_seconds(budget),
+              last_error_.empty() ? "no proper answer" : last_error_);
   next_reconnect_ = clock_.now() + backoff_;
   return false;
 }
@@ -721,6 +844,14 @@ void PtuDriver::command(const PtuCommand& cmd) {
   }
   switch (cmd.kind) {
     case PtuCommand::Kind::kMoveTo:
+      if (cmd.start_meter) {
+        state_.meter = PtuMeter{};
+        state_.meter.seq = cmd.seq;
+        state_.meter.pan_min_rad = state_.meter.pan_max_rad = state_.pan_rad;
+        // Speeds of this move are measured from the last sample before it (where it starts)
+        // on; older samples belong to the head's earlier motions.
+        meter_ring_n_ = std::min<std::size_t>(meter_ring_n_, 1);
+      }
       move_to(cmd.pan_rad, cmd.tilt_rad, cmd.speed_rad_s, cmd.seq, "move");
       return;
     case PtuCommand::Kind::kHome:

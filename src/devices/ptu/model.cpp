@@ -18,6 +18,18 @@ std::int32_t clamp_i32(std::int64_t v) {
 
 }  // namespace
 
+AxisParams d46_17_axis(Axis axis, StepMode mode) {
+  AxisParams p = axis == Axis::kPan ? AxisParams{} : d46_tilt_params();
+  if (mode == StepMode::kFull) {
+    p.resolution_arcsec_per_pos = kD46FullStepResolutionArcsecPerPos;
+    // Half the positions to the same stops (truncated toward zero: inside the half-step limit).
+    p.min_pos /= 2;
+    p.max_pos /= 2;
+    p.hard_stop_margin_pos /= 2;
+  }
+  return p;
+}
+
 PtuModel::PtuModel(Params params, Faults faults, Nanos power_on)
     : params_(std::move(params)),
       faults_(std::move(faults)),

@@ -5,6 +5,7 @@ list(APPEND DEVICES_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/device_codec.cpp
   ${CMAKE_CURRENT_LIST_DIR}/motion.cpp
   ${CMAKE_CURRENT_LIST_DIR}/model.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/reach.cpp
   ${CMAKE_CURRENT_LIST_DIR}/conversions.cpp)
 # PTU-D46 driver (host side over a serial::Link) and the pty emulator shell around PtuModel.
 list(APPEND DEVICES_SOURCES

@@ -30,6 +30,7 @@ struct Script {
   Nanos motion = 500ms;              // HT / HS / AWAY completion
   Nanos speech = 1000ms;             // RT completion
   Situation situation = Situation::NPFOV;
+  bool measured = true;              // the PTU meter reports on each head action
 };
 
 class Sim {
@@ -51,6 +52,10 @@ class Sim {
     if (motion_due_ && now_ >= *motion_due_) {
       in_.motion_done_seq = motion_seq_;
       in_.pan_rad = motion_pan_;
+      // A stand-in for the PTU meter: figures that name the command they measured.
+      if (script_.measured)
+        in_.motion = {motion_seq_, 10 + motion_seq_, deg_to_rad(100.0 + motion_seq_),
+                      deg_to_rad(50.0 + motion_seq_)};
       motion_due_.reset();
     }
     if (speech_due_ && now_ >= *speech_due_) {
@@ -303,6 +308,42 @@ TEST(Fsm, UnknownSituationStartsNothing) {
   ASSERT_EQ(sim.commands.size(), 1u);
   sim.run_until_done();
   EXPECT_EQ(sim.episode()["situation"], "FPFOV");
+}
+
+TEST(Fsm, HeadActionEndRecordsCarryThePtuMeasure) {
+  Sim sim("M4", Script{});
+  sim.run_until_done();
+  int head_ends = 0;
+  for (const json& a : sim.records("action")) {
+    if (a["phase"] != "end") continue;
+    const std::string kind = a["action"];
+    if (kind == "HT" || kind == "HS" || kind == "AWAY") {
+      const auto seq = a["seq"].get<std::uint32_t>();
+      EXPECT_NEAR(a["peak_speed_deg_s"].get<double>(), 100.0 + seq, 0.05) << a.dump();
+      EXPECT_NEAR(a["swing_deg"].get<double>(), 50.0 + seq, 0.005) << a.dump();
+      EXPECT_EQ(a["feedback_samples"], 10 + seq);
+      ++head_ends;
+    } else {
+      EXPECT_FALSE(a.contains("peak_speed_deg_s")) << a.dump();
+    }
+  }
+  EXPECT_GE(head_ends, 3);  // HT, HS, AWAY at least
+}
+
+TEST(Fsm, HeadActionEndRecordsSayNullWithoutAMeasure) {
+  Script script;
+  script.measured = false;
+  Sim sim("M4", script);
+  sim.run_until_done();
+  int head_ends = 0;
+  for (const json& a : sim.records("action")) {
+    if (a["phase"] != "end" || a["action"] != "HT") continue;
+    EXPECT_TRUE(a["peak_speed_deg_s"].is_null());
+    EXPECT_TRUE(a["swing_deg"].is_null());
+    EXPECT_EQ(a["feedback_samples"], 0);
+    ++head_ends;
+  }
+  EXPECT_EQ(head_ends, 1);
 }
 
 TEST(Fsm, OperatorAbortDuringWait) {

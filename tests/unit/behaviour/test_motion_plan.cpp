@@ -11,7 +11,7 @@ namespace {
 
 // A unit that acknowledges at once and arrives `ticks_to_arrive` ticks later.
 struct FakeUnit {
-  PtuState state{Nanos{0}, true, false, 0.0, 0.0, 0};
+  PtuState state{Nanos{0}, true, false, 0.0, 0.0, 0, {}};
   double target = 0.0;
   int remaining = 0;
   std::vector<PtuCommand> received;
@@ -87,6 +87,12 @@ TEST(MotionPlanner, HeadShakeGoesPlusMinusAmplitudeAndBackInOrder) {
   EXPECT_LT(sent[1].seq, sent[2].seq);
   EXPECT_EQ(planner.done_seq(), 3u);
   EXPECT_EQ(planner.short_stops(), 0u);
+  // The first waypoint starts the PTU's motion meter, the others carry on measuring.
+  EXPECT_TRUE(sent[0].start_meter);
+  EXPECT_FALSE(sent[1].start_meter);
+  EXPECT_FALSE(sent[2].start_meter);
+  EXPECT_EQ(planner.meter_seq(), sent[0].seq);
+  EXPECT_EQ(planner.plan_seq(), 3u);
 }
 
 TEST(MotionPlanner, NeverLeavesThePanAndSpeedLimits) {
@@ -114,7 +120,7 @@ TEST(MotionPlanner, NeverLeavesThePanAndSpeedLimits) {
 
 TEST(MotionPlanner, WaitsForTheAckAndTheStopAndIgnoresSpeechAndBlink) {
   MotionPlanner planner;
-  PtuState st{Nanos{0}, true, false, 0.0, 0.0, 0};
+  PtuState st{Nanos{0}, true, false, 0.0, 0.0, 0, {}};
   planner.start(cmd(Command::Kind::kSay, 1));
   PtuCommand out;
   EXPECT_FALSE(planner.tick(&st, out));
@@ -183,6 +189,12 @@ TEST(MotionPlannerHold, HaltsAndResendsTheInterruptedWaypoint) {
   EXPECT_FALSE(p.active());
   EXPECT_EQ(p.done_seq(), 7u);
   EXPECT_EQ(unit.received.size(), 5u);  // +A, halt, +A again, −A, centre
+  // The meter started once, with the first waypoint; the resent one does not restart it.
+  int starts = 0;
+  for (const PtuCommand& c : unit.received) starts += c.start_meter ? 1 : 0;
+  EXPECT_EQ(starts, 1);
+  EXPECT_TRUE(unit.received[0].start_meter);
+  EXPECT_EQ(p.meter_seq(), unit.received[0].seq);
 }
 
 TEST(MotionPlannerHold, HoldWithoutAPlanIsOnlyAHalt) {

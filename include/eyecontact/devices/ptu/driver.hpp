@@ -15,9 +15,11 @@
 // position target is clamped to the PN/PX/TN/TX the unit reported and every speed to its PL/PU,
 // TL/TU, before any byte is written. Nothing here is hard-coded from the manual's example unit.
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -32,6 +34,7 @@
 #include "eyecontact/devices/ptu/conversions.hpp"
 #include "eyecontact/devices/ptu/host_codec.hpp"
 #include "eyecontact/devices/ptu/protocol.hpp"
+#include "eyecontact/devices/ptu/reach.hpp"
 #include "eyecontact/devices/serial/link.hpp"
 
 namespace eyecontact::ptu {
@@ -46,10 +49,13 @@ struct PtuDriverOptions {
   Nanos startup_retry = std::chrono::milliseconds(250);
   // `R` recalibration: FLIR home() waits up to 30 s for `!T!T!P!P*` (B7).
   Nanos reset_timeout = std::chrono::seconds(40);
-  // Position feedback: the record needs >= 10 Hz while moving (SPEC events `ptu`); 20 Hz gives
-  // margin for a lost reply. Idle polls only prove the unit is alive. (flir_ptu #27: a period of
-  // 0 floods the line, so both are > 0 by construction.)
-  Nanos feedback_period_moving = std::chrono::milliseconds(50);
+  // Position feedback: the record needs >= 10 Hz while moving (SPEC events `ptu`), and the
+  // motion meter (observations.hpp PtuMeter) wants every sample the line can carry: while the
+  // head moves a poll follows the last one's answer after at most this (each poll waits for its
+  // reply, so at 9600 bit/s the line itself sets the rate, ≈ 40 Hz). Idle polls only prove the
+  // unit is alive. (flir_ptu #27: a period of 0 floods the line, so both are > 0 by
+  // construction.)
+  Nanos feedback_period_moving = std::chrono::milliseconds(10);
   Nanos feedback_period_idle = std::chrono::milliseconds(500);
   // This many reply timeouts in a row = the unit went silent: reconnect (flir_ptu #14/#20).
   int max_consecutive_timeouts = 3;
@@ -61,6 +67,17 @@ struct PtuDriverOptions {
   bool verify_unit_values = true;
   // PTU dialogue capture (`ptu.log`, SPEC sessions): appended, one line per direction and line.
   std::string capture_path;
+  // Set on the unit at each bring-up, both axes (PA/TA, PB/TB; config devices.ptu): 0 keeps
+  // what the unit has. A value the unit refuses is logged and the unit's own is kept; the
+  // figures used afterwards are always the ones read back.
+  double accel_rad_s2 = 0.0;
+  double base_speed_rad_s = 0.0;
+  // PA is not on-the-fly (the unit recomputes its ramp tables, "several seconds", D300 p. 23):
+  // its reply may take this long.
+  Nanos settings_reply_timeout = std::chrono::seconds(5);
+  // Head motions whose reach is checked against the unit at each bring-up (reach.hpp): a
+  // warning for each one the unit cannot do as configured.
+  std::vector<MotionCheck> motion_checks;
 };
 
 // What the unit said about itself at the last bring-up (B7 "Always query").
@@ -73,7 +90,13 @@ struct PtuUnitInfo {
   std::int32_t tilt_min_pos = 0, tilt_max_pos = 0;  // TN / TX
   std::int32_t pan_lower_speed_pos_s = 0, pan_upper_speed_pos_s = 0;    // PL / PU
   std::int32_t tilt_lower_speed_pos_s = 0, tilt_upper_speed_pos_s = 0;  // TL / TU
+  std::int32_t pan_base_speed_pos_s = 0, tilt_base_speed_pos_s = 0;    // PB / TB
+  std::int32_t pan_accel_pos_s2 = 0, tilt_accel_pos_s2 = 0;            // PA / TA
 
+  AxisDynamics pan_dynamics() const {
+    return {scale.pan, pan_min_pos, pan_max_pos, pan_lower_speed_pos_s, pan_upper_speed_pos_s,
+            pan_base_speed_pos_s, pan_accel_pos_s2};
+  }
   double pan_min_rad() const { return scale.pan.to_rad(pan_min_pos); }
   double pan_max_rad() const { return scale.pan.to_rad(pan_max_pos); }
   double tilt_min_rad() const { return scale.tilt.to_rad(tilt_min_pos); }
@@ -109,6 +132,11 @@ class PtuDriver final : public PanTiltUnit {
   // Opens the link and brings the unit up, retrying for up to options.startup_timeout.
   // False when the unit never answered properly; poll() keeps trying to reconnect afterwards.
   bool start();
+  // Tries to bring the unit up for at most `budget` (the daemon does this before its session
+  // starts, so session_start can carry what the unit reported). A unit not up by then is not a
+  // fault yet: poll() goes on trying as after a failed start(), and the start-up timeout keeps
+  // counting from this first attempt.
+  bool bring_up(Nanos budget);
   bool connected() const { return connected_; }
 
   // PanTiltUnit. command() clamps to the unit's limits; dropped (and counted) while disconnected.
@@ -120,6 +148,8 @@ class PtuDriver final : public PanTiltUnit {
   bool recalibrate();
 
   const PtuUnitInfo& unit() const { return unit_; }
+  // options.motion_checks evaluated against the unit at the last bring-up (empty before).
+  const std::vector<MotionReach>& reach() const { return reach_; }
   const PtuDriverStats& stats() const { return stats_; }
   const PtuState& state() const { return state_; }
   const std::string& last_error() const { return last_error_; }
@@ -139,6 +169,7 @@ class PtuDriver final : public PanTiltUnit {
   };
 
   Exchange exchange(const std::vector<Request>& requests);
+  Exchange exchange(const std::vector<Request>& requests, Nanos reply_timeout);
   Exchange exchange_with_retry(const std::vector<Request>& requests);
   bool write_bytes(std::string_view bytes);
   // Reads once for up to `timeout`; parsed replies go to pending_. False when the link is lost.
@@ -149,6 +180,9 @@ class PtuDriver final : public PanTiltUnit {
 
   bool bring_up_once();
   bool query_unit(PtuUnitInfo& info);
+  bool apply_motion_settings(PtuUnitInfo& info);
+  void check_reach();
+  void meter_sample(Nanos t);
   bool read_position(bool retry);
   void lose_link(std::string_view why, DeviceFault fault);
   void lose_link(std::string_view why) { lose_link(why, link_fault_); }
@@ -172,6 +206,8 @@ class PtuDriver final : public PanTiltUnit {
   std::vector<Reply> pending_;  // parsed, not yet consumed replies
   std::string tx_;
   PtuUnitInfo unit_;
+  std::vector<MotionReach> reach_;
+  std::string reach_logged_;  // the warnings last logged (logged again only when they change)
   PtuDriverStats stats_;
   PtuState state_;
   std::string last_error_;
@@ -191,6 +227,16 @@ class PtuDriver final : public PanTiltUnit {
   std::int32_t pan_target_pos_ = 0, tilt_target_pos_ = 0;
   bool target_pending_ = false;
   Nanos move_started_{0};
+  // The last sample that differed from the one before (long ago at first).
+  Nanos last_motion_at_{std::numeric_limits<std::int64_t>::min() / 2};
+  // Motion meter: the recent samples (midpoint of question and answer, pan position).
+  struct MeterSample {
+    Nanos t{0};
+    std::int32_t pan_pos = 0;
+  };
+  std::array<MeterSample, 16> meter_ring_{};
+  std::size_t meter_ring_n_ = 0;    // valid entries
+  std::size_t meter_ring_head_ = 0; // next write
   std::optional<std::int32_t> pan_speed_sent_, tilt_speed_sent_;
   std::vector<std::pair<char, std::int32_t>> logged_speed_clamps_;  // (axis, requested pos/s)
   bool reset_seen_ = false;

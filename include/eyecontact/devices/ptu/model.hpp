@@ -47,6 +47,12 @@ inline AxisParams d46_tilt_params() {
   return p;
 }
 
+// A PTU-D46-17 axis in a step mode (protocol.hpp StepMode): the manual's example unit in half
+// step; in full step twice the angle per position and half the positions to each limit. Model
+// choice: the bounds in positions/s (PU, PL, PB) and PA in positions/s² keep their factory values
+// in either mode.
+AxisParams d46_17_axis(Axis axis, StepMode mode);
+
 struct Params {
   AxisParams pan{};
   AxisParams tilt = d46_tilt_params();

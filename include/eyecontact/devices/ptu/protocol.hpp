@@ -1,7 +1,7 @@
 #pragma once
 // PTU-D46 ASCII protocol vocabulary shared by both sides of the wire: the host codec (driver)
 // and the device codec + model (emulator). One command table, so the two sides cannot drift
-// apart. Byte-level facts: /work/shared/docs/protocols.md Part B ("B2" etc. below refer to it).
+// apart. Byte-level facts: docs/protocols.md Part B ("B2" etc. below refer to it).
 
 #include <cstdint>
 #include <optional>
@@ -25,6 +25,14 @@ inline constexpr std::int32_t kD46UpperSpeedPosS = 2902;        // PU, D46-23
 inline constexpr std::int32_t kD46LowerSpeedPosS = 31;          // PL, D46-23
 inline constexpr std::int32_t kD46BaseSpeedPosS = 1000;         // PB default, D46-22
 inline constexpr std::int32_t kD46AccelPosS2 = 2000;            // PA default, D300 p.23
+
+// Step modes (`WP`/`WT` + a mode letter, D46 p. 29): half step is the factory mode; in full step
+// a position is twice the angle (two half steps), so PR doubles and the limits, counted in
+// positions, halve. The controller's bounds stay in positions per second, which makes the
+// angular speeds double: PU 2902 pos/s is ≈ 298°/s in full step, the 300°/s of the PTU-D46-17
+// datasheet and of the paper's robot head (Table 1).
+enum class StepMode : std::uint8_t { kHalf, kFull };
+inline constexpr double kD46FullStepResolutionArcsecPerPos = 2.0 * kD46ResolutionArcsecPerPos;
 
 // What `R` prints when both axes have been re-homed: 9 bytes, no line end of its own (B3).
 inline constexpr std::string_view kResetCompleteBytes = "!T!T!P!P*";

@@ -19,6 +19,7 @@
 #include "eyecontact/devices/ptu/emulator.hpp"
 #include "eyecontact/devices/ptu/motion.hpp"
 #include "eyecontact/devices/serial/link.hpp"
+#include "test_support/log_capture.hpp"
 #include "test_support/temp_dir.hpp"
 
 namespace eyecontact::ptu {
@@ -567,6 +568,119 @@ TEST(PtuDriver, ScheduledUnplugAndSilenceOfTheEmulatorAreSurvived) {
   EXPECT_EQ(rig.driver->stats().link_losses, 2u);
   rig.driver->command(move(5, 5, 100, 9));
   EXPECT_TRUE(rig.poll_until([&](const PtuState& s) { return at(s, 5, 5); }, 3s));
+}
+
+// ---- Motion settings, reach, motion meter (the paper's HT and HS as commanded and measured) ---
+
+int sets_of(const Sent& sent, Op op) {
+  int n = 0;
+  for (const auto& c : sent.commands) n += c.op == op && c.value ? 1 : 0;
+  return n;
+}
+
+bool logged(const test_support::LogCapture& log, std::string_view text) {
+  for (const auto& m : log.messages())
+    if (m.text.find(text) != std::string::npos) return true;
+  return false;
+}
+
+TEST(PtuDriver, MotionSettingsAreSetAtBringUpCheckedAndReadBack) {
+  test_support::LogCapture log("ptu");
+  PtuDriverOptions o = patient();
+  o.accel_rad_s2 = deg_to_rad(1000.0);     // 19444 pos/s² at 185.1428″
+  o.base_speed_rad_s = deg_to_rad(200.0);  // 3889 pos/s: above PU (2902), the unit refuses it
+  const auto accel = static_cast<std::int32_t>(std::lround(1000.0 / kD46DegPerPos));
+  EXPECT_EQ(accel, 19444);
+  Rig rig({}, o);
+  ASSERT_TRUE(rig.driver->start());
+  const Sent sent = parse_sent(rig.emu->received());
+  EXPECT_TRUE(sent.has(Op::kPanAccel, accel));
+  EXPECT_TRUE(sent.has(Op::kTiltAccel, accel));
+  EXPECT_TRUE(sent.has(Op::kPanBaseSpeed, 3889));
+  // What the unit has now, read back: the new ramp, the old base speed.
+  EXPECT_EQ(rig.driver->unit().pan_accel_pos_s2, accel);
+  EXPECT_EQ(rig.driver->unit().tilt_accel_pos_s2, accel);
+  EXPECT_EQ(rig.driver->unit().pan_base_speed_pos_s, kD46BaseSpeedPosS);
+  EXPECT_TRUE(logged(log, "PTU refused PB3889")) << "no refusal logged";
+  EXPECT_EQ(rig.emu->model_stats().errors_sent, 2u);  // PB and TB
+
+  // The next bring-up finds the ramp already set: PA is not sent again (the unit recomputes its
+  // tables on every PA), PB is tried again.
+  rig.driver.reset();
+  rig.driver = std::make_unique<PtuDriver>(serial::make_serial_link(rig.path, 9600), rig.clock, o);
+  ASSERT_TRUE(rig.driver->start());
+  const Sent again = parse_sent(rig.emu->received());
+  EXPECT_EQ(sets_of(again, Op::kPanAccel), 1);
+  EXPECT_EQ(sets_of(again, Op::kPanBaseSpeed), 2);
+}
+
+TEST(PtuDriver, AUnitTooSlowForTheConfiguredMotionsIsReportedWithWhatItReaches) {
+  test_support::LogCapture log("ptu");
+  PtuEmulatorOptions e;
+  for (AxisParams* a : {&e.params.pan, &e.params.tilt}) a->upper_speed_pos_s = a->speed_ceiling_pos_s = 1000;
+  PtuDriverOptions o = patient();
+  o.motion_checks = {{"HT", deg_to_rad(120.0), 0.0},
+                     {"HS", deg_to_rad(240.0), deg_to_rad(60.0)},
+                     {"AWAY", deg_to_rad(40.0), 0.0}};
+  Rig rig(e, o);
+  ASSERT_TRUE(rig.driver->start());
+  const auto& reach = rig.driver->reach();
+  ASSERT_EQ(reach.size(), 3u);
+  EXPECT_FALSE(reach[0].reachable);
+  EXPECT_FALSE(reach[1].reachable);
+  EXPECT_TRUE(reach[2].reachable);
+  const double bound_deg_s = 1000.0 * kD46DegPerPos;  // 51.4°/s
+  EXPECT_NEAR(rad_to_deg(reach[0].peak_rad_s), bound_deg_s, 0.01);
+  EXPECT_LE(rad_to_deg(reach[1].peak_rad_s), bound_deg_s + 0.01);
+  EXPECT_NEAR(rad_to_deg(reach[2].peak_rad_s), 40.0, 0.05);
+  EXPECT_TRUE(logged(log, "PTU cannot move as configured: HT 120.0°/s: reaches 51.4°/s"));
+  EXPECT_TRUE(logged(log, "PTU cannot move as configured: HS 240.0°/s over 60.0°"));
+  EXPECT_FALSE(logged(log, "configured: AWAY"));
+  // The warnings come once, not at every bring-up with the same figures.
+  const auto count = [&] {
+    int n = 0;
+    for (const auto& m : log.messages()) n += m.text.find("cannot move") != std::string::npos;
+    return n;
+  };
+  EXPECT_EQ(count(), 2);
+}
+
+TEST(PtuDriver, MotionMeterMeasuresThePeakSpeedAndSwingOfAShake) {
+  // The simulated lab's unit: a PTU-D46-17 in full step at 2000°/s².
+  PtuEmulatorOptions e;
+  e.params.pan = d46_17_axis(Axis::kPan, StepMode::kFull);
+  e.params.tilt = d46_17_axis(Axis::kTilt, StepMode::kFull);
+  PtuDriverOptions o = patient();
+  o.accel_rad_s2 = deg_to_rad(2000.0);
+  Rig rig(e, o);
+  ASSERT_TRUE(rig.driver->start());
+  PtuCommand first = move(30, 0, 240, 1);
+  first.start_meter = true;
+  rig.driver->command(first);
+  ASSERT_TRUE(rig.poll_until([](const PtuState& s) { return at(s, 30, 0, 0.11); }, 3s));
+  rig.driver->command(move(-30, 0, 240, 2));
+  ASSERT_TRUE(rig.poll_until([](const PtuState& s) { return at(s, -30, 0, 0.11); }, 3s));
+  rig.driver->command(move(0, 0, 240, 3));
+  ASSERT_TRUE(rig.poll_until([](const PtuState& s) { return at(s, 0, 0, 0.11); }, 3s));
+  const PtuMeter m = rig.driver->state().meter;
+  std::printf("[ measure  ] shake ±30° at 240°/s: peak %.1f°/s, swing %.2f°, %u samples\n",
+              rad_to_deg(m.peak_speed_rad_s), rad_to_deg(m.swing_rad()), m.samples);
+  EXPECT_EQ(m.seq, 1u);
+  EXPECT_NEAR(rad_to_deg(m.swing_rad()), 60.0, 0.2);
+  EXPECT_GE(rad_to_deg(m.peak_speed_rad_s), 220.0);
+  EXPECT_LE(rad_to_deg(m.peak_speed_rad_s), 240.0 * 1.1);
+  EXPECT_GT(m.samples, 15u);  // polled fast while moving
+  // A new meter starts with its command: a 10° turn at 60°/s.
+  PtuCommand turn = move(10, 0, 60, 4);
+  turn.start_meter = true;
+  rig.driver->command(turn);
+  ASSERT_TRUE(rig.poll_until([](const PtuState& s) { return at(s, 10, 0, 0.11); }, 3s));
+  const PtuMeter t = rig.driver->state().meter;
+  std::printf("[ measure  ] turn 10° at 60°/s: peak %.1f°/s, swing %.2f°, %u samples\n",
+              rad_to_deg(t.peak_speed_rad_s), rad_to_deg(t.swing_rad()), t.samples);
+  EXPECT_EQ(t.seq, 4u);
+  EXPECT_NEAR(rad_to_deg(t.swing_rad()), 10.0, 0.2);
+  EXPECT_NEAR(rad_to_deg(t.peak_speed_rad_s), 60.0, 6.0);
 }
 
 }  // namespace

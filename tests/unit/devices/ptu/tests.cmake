@@ -6,6 +6,7 @@ eyecontact_test(test_ptu
     ${CMAKE_CURRENT_LIST_DIR}/test_ptu_motion.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_ptu_model.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_ptu_conversions.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_ptu_reach.cpp
   DEPENDS eyecontact::devices)
 
 # PtuDriver against PtuEmulator over real pseudo-terminals (threads, real time).
@@ -14,7 +15,7 @@ eyecontact_test(test_ptu_driver
   DEPENDS eyecontact::devices
   LABELS threaded
   TIMEOUT 300
-  REALTIME_CASES "PtuDriver.HeadTurn*:PtuDriver.HeadShake*:PtuDriver.FeedbackIsAtLeast10Hz*")
+  REALTIME_CASES "PtuDriver.HeadTurn*:PtuDriver.HeadShake*:PtuDriver.FeedbackIsAtLeast10Hz*:PtuDriver.MotionMeter*")
 
 # `eyecontact emulate ptu` + `eyecontact probe ptu` as child processes.
 eyecontact_test(test_ptu_cli
