@@ -181,6 +181,9 @@ sim:                      # used only with --sim
                           # 370.29"/position and reaches 298°/s within the factory PU of
                           # 2902 pos/s (the paper's Table 1: 300°/s); half step, the factory
                           # mode, is 185.14"/position and tops out at 149°/s
+  ptu_accel_deg_s2: 2000  # 1 … 100000: the emulated unit's acceleration at power-up (as a lab
+                          # saves it on the unit with DS); with 2000 HS's 60° swing cruises at
+                          # 240°/s for ≈ 150 ms. devices.ptu.accel_deg_s2 (not 0) overrides it
   paintings:              # P1–P7 on an arc around the seat, ~180° of the view (paper §6.2)
     distance_m: 2.0       # 0.5 … 10: from the participant's head
     height_m: 1.25        # 0.5 … 3: centre height, "just above the eye level"

@@ -19,11 +19,6 @@ logging:
   level: info
   to_file: true
 
-devices:
-  ptu:
-    accel_deg_s2: 2000    # the emulated PTU-D46-17 in full step (sim.ptu_step_mode): HS's 60°
-                          # swing cruises at 240°/s for ≈ 150 ms, HT reaches 120°/s within 4°
-
 vision:
   source: none            # no camera in simulation; udp takes head poses from a simulator
   udp:
@@ -55,6 +50,7 @@ frames:
 sim:
   seed: 1
   ptu_step_mode: full     # like the paper's head (Table 1: 300°/s); half tops out at 149°/s
+  ptu_accel_deg_s2: 2000  # the emulated unit's saved ramp: HS's 60° swing cruises at 240°/s
   situation: NPFOV        # CFOV | NPFOV | FPFOV | OFOV: the painting group attended to
   person: {x_m: 1.2, y_m: 0.0, yaw_deg: 180}        # the seat, facing the tripod
   static_head: {x_m: 0.79, y_m: -1.13, yaw_deg: 0}  # SR, in the left monocular field

@@ -403,6 +403,8 @@ void describe(V& v, Config& c) {
     v.number("homing_s", c.sim.homing_s, 0.0, 60.0, "s", "PTU emulator power-up homing time");
     v.choice("ptu_step_mode", c.sim.ptu_full_step, kPtuStepModes,
              "step mode of the emulated PTU-D46-17 (full: up to 298 deg/s; half: 149 deg/s)");
+    v.angle_deg("ptu_accel_deg_s2", c.sim.ptu_accel_rad_s2, 1.0, 100000.0,
+                "the emulated PTU's acceleration at power-up (its saved PA/TA, deg/s^2)");
     v.section("paintings", "P1-P7 on an arc around the seat (paper §6.2)", [&] {
       SimPaintingsConfig& pc = c.sim.paintings;
       v.number("distance_m", pc.distance_m, 0.5, 10.0, "m", "from the participant's head");

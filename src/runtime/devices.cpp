@@ -1,5 +1,7 @@
 #include "eyecontact/runtime/devices.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -80,6 +82,11 @@ ptu::Params sim_ptu_params(const Config& c) {
   p.pan = ptu::d46_17_axis(ptu::Axis::kPan, mode);
   p.tilt = ptu::d46_17_axis(ptu::Axis::kTilt, mode);
   p.power_up_homing = from_seconds(c.sim.homing_s);
+  for (ptu::AxisParams* a : {&p.pan, &p.tilt}) {
+    const double rad_per_pos = ptu::AxisScale::from_arcsec_per_pos(a->resolution_arcsec_per_pos).rad_per_pos;
+    a->accel_pos_s2 = std::max(1, static_cast<std::int32_t>(std::lround(
+                                      std::min(c.sim.ptu_accel_rad_s2 / rad_per_pos, 2e9))));
+  }
   return p;
 }
 

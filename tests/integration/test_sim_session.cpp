@@ -148,11 +148,24 @@ TEST(FastSim, EveryMethodClimbsItsLadderInEverySituation) {
       ASSERT_EQ(p.wait_exit(60s), 0) << id << ": " << p.err();
       std::vector<std::string> started;
       nlohmann::json episode;
-      for (const auto& e : read_events(fs::path(dir.path()) / "logs" / id / "events.jsonl")) {
+      const auto events = read_events(fs::path(dir.path()) / "logs" / id / "events.jsonl");
+      for (const auto& e : events) {
         if (e["type"] == "action" && e["phase"] == "start")
           started.push_back(e["action"].get<std::string>());
         if (e["type"] == "episode") episode = e;
+        // The paper's motions as the PTU feedback measured them (§4.3: HT at 120°/s, HS ±30°
+        // at 240°/s), on the simulated lab's full-step PTU-D46-17.
+        if (e["type"] == "action" && e["phase"] == "end" && e["action"] == "HT") {
+          EXPECT_NEAR(e["peak_speed_deg_s"].get<double>(), 120.0, 12.0) << id << " " << e.dump();
+        }
+        if (e["type"] == "action" && e["phase"] == "end" && e["action"] == "HS") {
+          EXPECT_GE(e["peak_speed_deg_s"].get<double>(), 220.0) << id << " " << e.dump();
+          EXPECT_NEAR(e["swing_deg"].get<double>(), 60.0, 5.0) << id << " " << e.dump();
+        }
       }
+      ASSERT_FALSE(events.empty()) << id;
+      for (const char* motion : {"HT", "HS", "AWAY"})
+        EXPECT_TRUE(events.front()["ptu"]["reach"][motion]["reachable"].get<bool>()) << id;
       ASSERT_FALSE(episode.is_null()) << id;
       EXPECT_EQ(episode["situation"], situation) << id << ": the SRM recognised another situation";
       EXPECT_EQ(episode["outcome"], "failure") << id;
@@ -164,6 +177,47 @@ TEST(FastSim, EveryMethodClimbsItsLadderInEverySituation) {
       EXPECT_EQ(started, expected) << id;
     }
   }
+}
+
+// A unit that cannot do the method's head shake: the factory half-step PTU-D46-17 (PU 2902
+// pos/s = 149°/s, PA 2000 pos/s²). The operator log warns, session_start carries what the unit
+// reaches, and the shake's end record shows what the head really did.
+TEST(FastSim, AUnitThatCannotShakeAt240SaysSoAndTheRecordShowsWhatItDid) {
+  test_support::TempDir dir;
+  const std::string cfg = dir.path() + "/half.yaml";
+  std::ofstream(cfg) << "session: {log_dir: logs, duration_s: 100, observe_s: 30}\n"
+                     << "output:\n  speech: {playback: false}\n"
+                     << "sim:\n  ptu_step_mode: half\n  ptu_accel_deg_s2: 102.9\n"
+                     << test_support::never_answering_response();
+  Process p(kDaemon, {"--config", cfg, "--sim", "--fast", "--condition", "M2", "--situation",
+                      "FPFOV", "--seed", "3", "--session", "h"},
+            {}, dir.path());
+  ASSERT_EQ(p.wait_exit(60s), 0) << p.err();
+  const fs::path folder = fs::path(dir.path()) / "logs" / "h";
+  const auto events = read_events(folder / "events.jsonl");
+  ASSERT_FALSE(events.empty());
+  const nlohmann::json& ptu = events.front()["ptu"];
+  ASSERT_TRUE(ptu.is_object()) << events.front().dump();
+  EXPECT_NEAR(ptu["pan_resolution_arcsec"].get<double>(), 185.1428, 1e-4);
+  EXPECT_NEAR(ptu["pan_upper_speed_deg_s"].get<double>(), 149.25, 0.01);
+  const nlohmann::json& hs = ptu["reach"]["HS"];
+  EXPECT_FALSE(hs["reachable"].get<bool>());
+  EXPECT_EQ(hs["speed_deg_s"], 240);
+  EXPECT_NEAR(hs["peak_speed_deg_s"].get<double>(), 93.9, 0.2);  // sqrt(PA·60° + PB²)
+  EXPECT_TRUE(ptu["reach"]["HT"]["reachable"].get<bool>());
+  const std::string log = slurp(folder / "operator.log");
+  EXPECT_NE(log.find("PTU cannot move as configured: HS 240.0°/s over 60.0°: reaches 93.9°/s"),
+            std::string::npos)
+      << log;
+  int shakes = 0;
+  for (const auto& e : events) {
+    if (e["type"] != "action" || e["phase"] != "end" || e["action"] != "HS") continue;
+    EXPECT_LT(e["peak_speed_deg_s"].get<double>(), 96.0) << e.dump();
+    EXPECT_GT(e["peak_speed_deg_s"].get<double>(), 80.0) << e.dump();
+    EXPECT_NEAR(e["swing_deg"].get<double>(), 60.0, 1.0) << e.dump();
+    ++shakes;
+  }
+  EXPECT_EQ(shakes, 1);
 }
 
 TEST(RealTimeSim, WritesTheSameKindsOfRecordsAsTheFastMode) {

@@ -279,6 +279,9 @@ struct SimConfig {
   // The emulated PTU-D46-17's step mode: full step reaches the paper's 300°/s (Table 1) within
   // the factory PU of 2902 pos/s; half step, the factory mode, tops out at ≈ 149°/s.
   bool ptu_full_step = true;
+  // The emulated unit's acceleration as it powers up (the lab saved it on the unit with DS):
+  // 2000°/s² lets HS's 60° swing cruise at 240°/s. devices.ptu.accel_deg_s2 still overrides it.
+  double ptu_accel_rad_s2 = deg_to_rad(2000.0);
   SimPaintingsConfig paintings;
   SimParticipantConfig participant;
   SimResponseConfig response;
