@@ -67,6 +67,11 @@ int run_probe_ptu(const ProbePtuFlags& f) {
                                    rad_to_deg(u.scale.pan.to_rad(u.pan_upper_speed_pos_s))};
     j["tilt_speed_limits_deg_s"] = {rad_to_deg(u.scale.tilt.to_rad(u.tilt_lower_speed_pos_s)),
                                     rad_to_deg(u.scale.tilt.to_rad(u.tilt_upper_speed_pos_s))};
+    // Base speed (PB/TB) and ramp (PA/TA): with the speed bound they decide what HT/HS reach.
+    j["pan_base_speed_deg_s"] = rad_to_deg(u.scale.pan.to_rad(u.pan_base_speed_pos_s));
+    j["tilt_base_speed_deg_s"] = rad_to_deg(u.scale.tilt.to_rad(u.tilt_base_speed_pos_s));
+    j["pan_accel_deg_s2"] = rad_to_deg(u.scale.pan.to_rad(u.pan_accel_pos_s2));
+    j["tilt_accel_deg_s2"] = rad_to_deg(u.scale.tilt.to_rad(u.tilt_accel_pos_s2));
     j["pan_deg"] = rad_to_deg(s.pan_rad);
     j["tilt_deg"] = rad_to_deg(s.tilt_rad);
   };

@@ -92,6 +92,37 @@ TEST(PtuCli, EmulateThenProbeJsonMoveAndRefusal) {
   EXPECT_NE(emu.out().find(link), std::string::npos);
 }
 
+// The paper's unit (Table 1: 300°/s): a PTU-D46-17 in full step, and a slower one.
+TEST(PtuCli, EmulateAFullStepUnitAndASlowOne) {
+  test_support::TempDir dir;
+  const std::string link = dir.path() + "/ptu";
+  {
+    Process emu(kEyecontact, {"emulate", "ptu", "--link", link, "--step-mode", "full"});
+    ASSERT_TRUE(wait_for_path(link, 60s)) << emu.err();
+    Process probe(kEyecontact, {"probe", "ptu", "--port", link, "--json", "--startup-timeout", "10"});
+    ASSERT_EQ(probe.wait_exit(20s), 0) << probe.err();
+    const auto j = nlohmann::json::parse(probe.out());
+    EXPECT_NEAR(j.at("pan_resolution_arcsec").get<double>(), 370.2856, 1e-4);
+    EXPECT_NEAR(j.at("pan_limits_deg")[1].get<double>(), 158.91, 0.01);  // 1545 positions
+    EXPECT_NEAR(j.at("pan_speed_limits_deg_s")[1].get<double>(), 298.5, 0.1);
+    EXPECT_NEAR(j.at("pan_base_speed_deg_s").get<double>(), 102.86, 0.01);
+    EXPECT_NEAR(j.at("pan_accel_deg_s2").get<double>(), 205.71, 0.01);
+  }
+  {
+    const std::string slow = dir.path() + "/slow-ptu";
+    Process emu(kEyecontact, {"emulate", "ptu", "--link", slow, "--upper-speed-pos-s", "800"});
+    ASSERT_TRUE(wait_for_path(slow, 60s)) << emu.err();
+    Process probe(kEyecontact, {"probe", "ptu", "--port", slow, "--json", "--startup-timeout", "10"});
+    ASSERT_EQ(probe.wait_exit(20s), 0) << probe.err();
+    const auto j = nlohmann::json::parse(probe.out());
+    EXPECT_NEAR(j.at("pan_resolution_arcsec").get<double>(), 185.1428, 1e-4);
+    EXPECT_NEAR(j.at("pan_speed_limits_deg_s")[1].get<double>(), 800 * 185.1428 / 3600, 0.01);
+    EXPECT_NEAR(j.at("pan_base_speed_deg_s").get<double>(), 800 * 185.1428 / 3600, 0.01);
+  }
+  Process bad(kEyecontact, {"emulate", "ptu", "--link", dir.path() + "/bad", "--step-mode", "eighth"});
+  EXPECT_EQ(bad.wait_exit(10s), 2);
+}
+
 TEST(PtuCli, ProbeOfAMissingPortFailsWithExit1) {
   test_support::TempDir dir;
   Process probe(kEyecontact, {"probe", "ptu", "--port", dir.path() + "/none", "--json",
