@@ -71,7 +71,9 @@ body:                     # body tracking (BTM, paper §4.2): ellipse model + pa
 vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; README "Vision"
   source: camera          # camera | udp | none: where head observations come from
   camera:                 # the person-facing camera; its pose in the room is frames.camera
-    device: /dev/video0   # V4L2 device, camera index (0), video file, or image pattern (img/%04d.png)
+    device: /dev/video0   # V4L2 device, camera index (0), video file, image pattern (img/%04d.png),
+                          # network stream (http://HOST[:PORT]/…, rtsp://…), or none (no camera:
+                          # no vision model is loaded for the head tracker)
     width_px: 640         # requested frame size
     height_px: 480
     fps: 30               # 1 … 240 (paper §4.2: 30 frames/s); also the pace of file playback
@@ -106,6 +108,12 @@ vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; R
   udp:                    # vision.source: udp — head-pose datagrams (format: README "Vision")
     bind: 127.0.0.1       # IPv4 address; loopback = only trackers on this machine
     port: 5005            # 1 … 65535
+    allow_from: 127.0.0.1 # the trackers that may send: IPv4 addresses or prefixes, comma-
+                          # separated (10.0.0.7, 192.168.1.0/24); datagrams from any other
+                          # source are dropped with a warning. A tracker on another PC needs its
+                          # address here, bind set to an address it can reach (or 0.0.0.0), and,
+                          # under systemd, `eyecontact service-network`'s drop-in (README
+                          # "Running it as a service")
   fdm:                    # "a face looks at me" on the forehead camera (paper §4.3)
     device: none          # forehead camera, as camera.device; none = FDM off. Must be
                           # another device than camera.device; if it cannot be opened at

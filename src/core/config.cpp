@@ -167,6 +167,61 @@ std::string check_ipv4(std::string_view s) {
   return parts == 4 ? std::string{} : "allowed: an IPv4 address such as 127.0.0.1 or 0.0.0.0";
 }
 
+}  // namespace
+
+bool camera_head_configured(const Config& c) {
+  return c.vision.source == HeadInput::kCamera && c.vision.camera.device != "none";
+}
+
+bool fdm_configured(const Config& c) { return c.vision.fdm.device != "none"; }
+
+std::string Ipv4Prefix::text() const {
+  const std::string dotted = fmt::format("{}.{}.{}.{}", address >> 24, (address >> 16) & 0xff,
+                                         (address >> 8) & 0xff, address & 0xff);
+  return length == 32 ? dotted : fmt::format("{}/{}", dotted, length);
+}
+
+std::optional<std::vector<Ipv4Prefix>> parse_ipv4_prefixes(std::string_view s) {
+  std::vector<Ipv4Prefix> out;
+  std::size_t i = 0;
+  while (i <= s.size()) {
+    const std::size_t comma = std::min(s.find(',', i), s.size());
+    std::string_view item = s.substr(i, comma - i);
+    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+    const std::size_t slash = item.find('/');
+    const std::string_view dotted = item.substr(0, slash);
+    if (!check_ipv4(dotted).empty()) return std::nullopt;
+    Ipv4Prefix p;
+    std::size_t j = 0;
+    for (int part = 0; part < 4; ++part) {
+      const std::size_t dot = std::min(dotted.find('.', j), dotted.size());
+      p.address = (p.address << 8) | static_cast<std::uint32_t>(
+                                         std::stoi(std::string(dotted.substr(j, dot - j))));
+      j = dot + 1;
+    }
+    if (slash != std::string_view::npos) {
+      const std::string_view n = item.substr(slash + 1);
+      if (n.empty() || n.size() > 2 || n.find_first_not_of("0123456789") != n.npos)
+        return std::nullopt;
+      p.length = std::stoi(std::string(n));
+      if (p.length > 32) return std::nullopt;
+    }
+    out.push_back(p);
+    i = comma + 1;
+  }
+  return out;
+}
+
+std::string check_ipv4_prefixes(std::string_view s) {
+  return parse_ipv4_prefixes(s)
+             ? std::string{}
+             : "allowed: IPv4 addresses or prefixes separated by commas, such as 127.0.0.1 or "
+               "10.0.0.7, 192.168.1.0/24";
+}
+
+namespace {
+
 template <class V>
 void pose2(V& v, const char* key, Pose2& p, const char* doc) {
   v.section(key, doc, [&] {
@@ -302,6 +357,9 @@ void describe(V& v, Config& c) {
     v.section("udp", "head-pose datagrams from another tracker (vision.source: udp)", [&] {
       v.text("bind", vc.udp.bind, "IPv4 address to listen on", check_ipv4);
       v.integer("port", vc.udp.port, 1, 65535, "UDP port");
+      v.text("allow_from", vc.udp.allow_from,
+             "trackers that may send: IPv4 addresses or prefixes, comma-separated",
+             check_ipv4_prefixes);
     });
     v.section("fdm", "frontal-face detection on the forehead camera (FDM)", [&] {
       v.text("device", vc.fdm.device, "forehead camera (as vision.camera.device), or none",

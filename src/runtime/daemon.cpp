@@ -269,6 +269,12 @@ int run_daemon(const DaemonOptions& o) {
         .field("duration_s", cfg.session.duration_s)
         .field("observe_s", cfg.session.observe_s)
         .field("config_source", source);
+    // The vision models this session loads (keys under vision.models): only those the person
+    // camera's head tracker and the FDM use; none with --sim or without either.
+    r.begin_array("vision_models");
+    if (!o.sim)
+      for (const std::string& m : vision::models_in_use(cfg)) r.element(m);
+    r.end_array();
     records->submit(r);
   }
 
@@ -337,6 +343,12 @@ int run_daemon(const DaemonOptions& o) {
   log->info("session {} ({}, {}{}), folder {}", session_id, to_string(info.condition),
             o.sim ? "simulation" : "robot", fast ? ", fast lockstep" : "", folder.string());
   log->info("devices: {}", devices->describe());
+  {
+    std::string models;
+    for (const std::string& m : devices->vision_models())
+      models += fmt::format("{}{}", models.empty() ? "" : ", ", m);
+    log->info("vision models: {}", models.empty() ? std::string("none") : models);
+  }
 
   // 6. Real time for the loop thread (after the workers are started: they must not inherit it).
   // Not in fast lockstep: it runs as fast as it can, often several at once (the study runner).
@@ -344,6 +356,11 @@ int run_daemon(const DaemonOptions& o) {
                                  : request_realtime(cfg.loop.realtime_priority,
                                                     cfg.loop.lock_memory);
   warn_realtime_refusals(rt, cfg.loop.realtime_priority);
+  if (rt.memlock_granted)
+    log->info("memory locked{}", rt.memlock_on_fault
+                                     ? " as it is touched (MCL_ONFAULT); the daemon's own image "
+                                       "and the loop's stack at once"
+                                     : ": every mapped page");
 
   // 7. The loop.
   TickLoop loop(session_clock, {from_seconds(1.0 / cfg.loop.rate_hz),

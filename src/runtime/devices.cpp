@@ -1,5 +1,6 @@
 #include "eyecontact/runtime/devices.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -133,11 +134,15 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
   tracker_ = std::make_unique<EllipseBodyTracker>(tracker_params(c));
   // HDTM on the robot: the camera pipeline or head poses from another tracker over UDP
   // (vision.source). A missing model or an unbindable port throws: the daemon refuses to start.
+  // The vision models are loaded here and only here, each only if the config uses it
+  // (vision::models_in_use); --sim's virtual heads and FDM need none.
   if (!sim) {
     switch (c.vision.source) {
       case HeadInput::kCamera: {
+        if (!camera_head_configured(c)) break;  // vision.camera.device: none
         auto camera = std::make_unique<vision::CameraHeadSource>(c, clock);
         camera_health_ = &camera->health();
+        vision_models_ = camera->models();
         head_ = std::move(camera);
         head_kind_ = "camera " + c.vision.camera.device;
         break;
@@ -151,8 +156,12 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
     }
     // FDM: the forehead camera on its own thread (started by attach_gaze). A missing model, a
     // camera that cannot be opened or the person camera's device throws: refuse to start.
-    if (c.vision.fdm.device != "none")
+    if (fdm_configured(c)) {
       gaze_ = std::make_unique<vision::ForeheadGazeSource>(c, clock);
+      for (const std::string& m : gaze_->models())
+        if (std::find(vision_models_.begin(), vision_models_.end(), m) == vision_models_.end())
+          vision_models_.push_back(m);
+    }
   }
 }
 

@@ -1,11 +1,18 @@
 #include "eyecontact/vision/camera_capture.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 
+#include <fcntl.h>
+#include <netdb.h>
+#include <poll.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
+
 #include "eyecontact/core/logging.hpp"
+#include "eyecontact/core/service_network.hpp"
 
 namespace eyecontact::vision {
 
@@ -21,6 +28,37 @@ CaptureKind capture_kind(const std::string& device) {
     if (device.rfind(scheme, 0) == 0) return CaptureKind::kStream;
   if (device.find('%') != std::string::npos) return CaptureKind::kSequence;
   return CaptureKind::kFile;
+}
+
+std::string ip_policy_refusal(const std::string& url, std::chrono::milliseconds timeout,
+                              ConnectFn connect) {
+  if (url.rfind("udp://", 0) == 0) return {};
+  const auto e = stream_endpoint("camera", url);
+  if (!e || e->host.empty()) return {};
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  addrinfo* found = nullptr;
+  if (::getaddrinfo(e->host.c_str(), std::to_string(e->port).c_str(), &hints, &found) != 0)
+    return {};
+  std::string refusal;
+  for (const addrinfo* a = found; a != nullptr && refusal.empty(); a = a->ai_next) {
+    const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+    if (fd < 0) continue;
+    int err = (connect ? connect : &::connect)(fd, a->ai_addr, a->ai_addrlen) == 0 ? 0 : errno;
+    if (err == EINPROGRESS) {
+      pollfd p{fd, POLLOUT, 0};
+      err = ::poll(&p, 1, static_cast<int>(timeout.count())) == 1 ? 0 : ETIMEDOUT;
+      socklen_t len = sizeof err;
+      if (err == 0) ::getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &len);
+    }
+    ::close(fd);
+    if (err == EPERM)
+      refusal = blocked_by_ip_policy(fmt::format("connect to {}:{} (from {})", e->host, e->port,
+                                                 url));
+  }
+  ::freeaddrinfo(found);
+  return refusal;
 }
 
 CameraCapture::CameraCapture(CaptureOptions options, Clock& clock)
@@ -60,9 +98,17 @@ bool CameraCapture::open() {
   if (!ok || !cap_.isOpened()) {
     ++stats_.open_failures;
     health_.down(DeviceFault::kOpenFailed);
-    if (stats_.open_failures == 1 || stats_.open_failures % 60 == 0)
-      log->warn("camera {}: cannot open (attempt {}), retrying every {:.1f} s", options_.device,
-                stats_.open_failures, options_.reconnect_interval_s);
+    if (stats_.open_failures == 1 || stats_.open_failures % 60 == 0) {
+      // FFmpeg tells no reason; the one this shell can find out is the service's IP policy.
+      const std::string refusal =
+          kind_ == CaptureKind::kStream
+              ? ip_policy_refusal(options_.device, std::chrono::milliseconds(500),
+                                  options_.probe_connect)
+              : std::string();
+      log->warn("camera {}: cannot open (attempt {}){}, retrying every {:.1f} s",
+                options_.device, stats_.open_failures,
+                refusal.empty() ? std::string() : ": " + refusal, options_.reconnect_interval_s);
+    }
     return false;
   }
   if (ever_opened_) {

@@ -1,5 +1,7 @@
 #include "eyecontact/vision/camera_sources.hpp"
 
+#include <algorithm>
+
 #include "eyecontact/vision/face_detector.hpp"
 #include "eyecontact/vision/landmarks.hpp"
 
@@ -62,9 +64,20 @@ bool ForeheadFdm::read(FdmObservation& out, std::chrono::milliseconds timeout) {
   return true;
 }
 
+std::vector<std::string> models_in_use(const Config& c) {
+  std::vector<std::string> keys;
+  const auto add = [&keys](const AnalyzerOptions& o) {
+    for (std::string& k : models_of(o))
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(std::move(k));
+  };
+  if (camera_head_configured(c)) add(AnalyzerOptions::head(c.vision));
+  if (fdm_configured(c)) add(AnalyzerOptions::fdm(c.vision));
+  return keys;
+}
+
 std::shared_ptr<const void> preload_models(const Config& c) {
-  const bool cameras = c.vision.source == HeadInput::kCamera || c.vision.fdm.device != "none";
-  if (!cameras || c.vision.landmarks != LandmarkKind::kDlib68) return nullptr;
+  const std::vector<std::string> keys = models_in_use(c);
+  if (std::find(keys.begin(), keys.end(), "dlib68") == keys.end()) return nullptr;
   return preload_dlib68(
       resolve_model_path(c.vision.models.dlib68, "vision.models.dlib68", c.vision.models.config_dir));
 }

@@ -72,6 +72,18 @@ void largest_first(std::vector<FaceResult>& faces) {
 
 }  // namespace
 
+std::vector<std::string> models_of(const AnalyzerOptions& o) {
+  std::vector<std::string> keys;
+  switch (o.detector) {
+    case FaceDetectorKind::kBlazeFace: keys.emplace_back("blazeface"); break;
+    case FaceDetectorKind::kHaar: keys.emplace_back("haar"); break;
+    case FaceDetectorKind::kLbp: keys.emplace_back("lbp"); break;
+  }
+  if (o.landmarks == LandmarkKind::kDlib68) keys.emplace_back("dlib68");
+  if (o.profile_fallback) keys.emplace_back("profile");
+  return keys;
+}
+
 FaceAnalyzer::FaceAnalyzer(const AnalyzerOptions& options) : options_(options) {
   // Relative model paths: the config file's folder first (resolve_model_path).
   const auto resolve = [&](const std::string& path, std::string_view key) {
@@ -84,6 +96,7 @@ FaceAnalyzer::FaceAnalyzer(const AnalyzerOptions& options) : options_(options) {
       b.score_threshold = options.score_threshold;
       b.min_face_px = static_cast<float>(options.min_face_px) * 0.5f;
       detector_ = std::make_unique<BlazeFaceDetector>(b);
+      models_.emplace_back("blazeface");
       break;
     }
     case FaceDetectorKind::kHaar:
@@ -94,12 +107,15 @@ FaceAnalyzer::FaceAnalyzer(const AnalyzerOptions& options) : options_(options) {
       c.model_path = resolve(haar ? options.models.haar : options.models.lbp, "vision.models." + c.name);
       c.min_face_px = options.min_face_px;
       detector_ = std::make_unique<CascadeFaceDetector>(c);
+      models_.push_back(c.name);
       break;
     }
   }
-  if (options.landmarks == LandmarkKind::kDlib68)
+  if (options.landmarks == LandmarkKind::kDlib68) {
     landmarker_ = std::make_unique<Dlib68Landmarker>(
         resolve(options.models.dlib68, "vision.models.dlib68"), options.mirror_average);
+    models_.emplace_back("dlib68");
+  }
   if (options.profile_fallback) {
     CascadeOptions c;
     c.model_path = resolve(options.models.profile, "vision.models.profile");
@@ -107,6 +123,7 @@ FaceAnalyzer::FaceAnalyzer(const AnalyzerOptions& options) : options_(options) {
     c.min_face_px = options.min_face_px;
     c.min_neighbors = 4;
     profile_ = std::make_unique<CascadeFaceDetector>(c);
+    models_.emplace_back("profile");
   }
 }
 

@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
@@ -18,8 +19,15 @@
 namespace eyecontact::vision {
 
 UdpHeadSource::UdpHeadSource(const Config& config, Clock& clock)
-    : clock_(clock), receiver_(camera_pose_in_room(config)) {
+    : clock_(clock), receiver_(camera_pose_in_room(config)),
+      allow_from_text_(config.vision.udp.allow_from) {
   const std::string where = fmt::format("{}:{}", config.vision.udp.bind, config.vision.udp.port);
+  const auto allowed = parse_ipv4_prefixes(config.vision.udp.allow_from);
+  if (!allowed)
+    throw std::runtime_error(fmt::format("vision.udp.allow_from: '{}': {}",
+                                         config.vision.udp.allow_from,
+                                         check_ipv4_prefixes(config.vision.udp.allow_from)));
+  allow_from_ = *allowed;
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_port = htons(static_cast<std::uint16_t>(config.vision.udp.port));
@@ -38,7 +46,8 @@ UdpHeadSource::UdpHeadSource(const Config& config, Clock& clock)
   socklen_t len = sizeof addr;
   ::getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &len);
   port_ = ntohs(addr.sin_port);
-  logging::get("head")->info("head poses from UDP {}:{}", config.vision.udp.bind, port_);
+  logging::get("head")->info("head poses from UDP {}:{}, sent from {} (vision.udp.allow_from)",
+                             config.vision.udp.bind, port_, allow_from_text_);
 }
 
 UdpHeadSource::~UdpHeadSource() {
@@ -55,10 +64,23 @@ bool UdpHeadSource::read(HeadObservation& out, std::chrono::milliseconds timeout
     if (r <= 0) return false;
     wait_ms = 0;  // drain what is there, then report a timeout
     // MSG_TRUNC: the datagram's real length, so an oversized one is rejected, not cut.
-    const ssize_t n = ::recv(fd_, buf.data(), buf.size(), MSG_TRUNC);
+    sockaddr_in from{};
+    socklen_t from_len = sizeof from;
+    const ssize_t n = ::recvfrom(fd_, buf.data(), buf.size(), MSG_TRUNC,
+                                 reinterpret_cast<sockaddr*>(&from), &from_len);
     if (n < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return false;
       return false;
+    }
+    const std::uint32_t source = ntohl(from.sin_addr.s_addr);
+    if (std::none_of(allow_from_.begin(), allow_from_.end(),
+                     [source](const Ipv4Prefix& a) { return a.contains(source); })) {
+      ++refused_;
+      if (refused_ == 1 || refused_ % 1000 == 0)
+        logging::get("head")->warn(
+            "udp head datagram from {} dropped: not in vision.udp.allow_from ({}); {} so far",
+            Ipv4Prefix{source, 32}.text(), allow_from_text_, refused_);
+      continue;
     }
     const std::size_t len = static_cast<std::size_t>(n);
     const std::span<const char> bytes(buf.data(), std::min(len, buf.size()));

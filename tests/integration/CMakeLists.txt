@@ -69,8 +69,14 @@ if(SYSTEMD_ANALYZE)
                        PASS_REGULAR_EXPRESSION "Unknown key 'Restrat'.*printed warnings")
   set_tests_properties(systemd_unit_check_rejects_unhardened PROPERTIES
                        PASS_REGULAR_EXPRESSION "exposure [0-9.]+ is above 2.5")
+  # The drop-ins of `eyecontact service-network` name exactly their config's endpoints and verify
+  # with the unit.
+  add_test(NAME systemd_unit_network_dropin
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-network-dropin $<TARGET_FILE:eyecontact>
+                   $<TARGET_FILE:eyecontactd> ${PROJECT_SOURCE_DIR})
   set_tests_properties(systemd_unit_verifies systemd_unit_check_rejects_typo
-                       systemd_unit_check_rejects_unhardened PROPERTIES LABELS unit)
+                       systemd_unit_check_rejects_unhardened systemd_unit_network_dropin
+                       PROPERTIES LABELS unit)
 endif()
 
 # `eyecontact track` over raw URG-04LX captures made by the sensor model.

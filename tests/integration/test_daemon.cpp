@@ -14,6 +14,11 @@
 #include <thread>
 #include <vector>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -321,6 +326,86 @@ TEST(Daemon, SimulationTalksToEmulatedDevicesOverPtysAndTracksThePerson) {
   EXPECT_NE(dialogue.find(" pr tr pn px tn tx pl pu tl tu"), std::string::npos);  // queried
   EXPECT_NE(dialogue.find("> pp0 tp0"), std::string::npos) << dialogue.substr(dialogue.size() - 300);
   EXPECT_FALSE(fs::exists(folder / "laser.pty"));  // emulators remove their links on exit
+}
+
+// Issue 16: the robot daemon loads a vision model only for a person camera or an FDM, and only
+// the ones their detector, landmarks and profile fallback use; session_start and the operator log
+// say which. Robot mode (not --sim), no laser or PTU, headless, silent.
+struct RobotRun {
+  nlohmann::json start;
+  std::string models_line;  // the operator log's "vision models: …" line
+};
+RobotRun run_robot(const std::string& dir, const std::string& name, const std::string& vision_yaml,
+                   const std::vector<std::string>& flags) {
+  const std::string cfg = dir + "/" + name + ".yaml";
+  std::ofstream(cfg) << "session: {log_dir: logs, observe_s: 60}\n"
+                     << "loop: {lock_memory: false, realtime_priority: 0}\n"
+                     << vision_yaml
+                     << "output:\n  eyes: {display: none, record_video: false}\n"
+                     << "  speech: {playback: false}\n";
+  std::vector<std::string> args = {"--config", cfg, "--laser-port", "none", "--ptu-port", "none",
+                                   "--duration", "1", "--session", name};
+  args.insert(args.end(), flags.begin(), flags.end());
+  Process p(kDaemon, args, {}, dir);
+  RobotRun r;
+  EXPECT_EQ(p.wait_exit(60s), 0) << name << ": " << p.err();
+  const fs::path folder = fs::path(dir) / "logs" / name;
+  const auto events = read_events(folder / "events.jsonl");
+  if (!events.empty()) r.start = events.front();
+  std::ifstream log(folder / "operator.log");
+  for (std::string line; std::getline(log, line);)
+    if (const auto at = line.find("vision models: "); at != std::string::npos)
+      r.models_line = line.substr(at);
+  return r;
+}
+
+// A UDP port on loopback that nothing is bound to (just now).
+int free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t len = sizeof a;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+TEST(Daemon, RobotLoadsOnlyTheVisionModelsItsCamerasUse) {
+  test_support::TempDir dir;
+  const std::string no_fdm = "vision: {fdm: {device: none}}\n";
+  // --camera none, no FDM: no model at all, whatever detector and landmarks say.
+  const RobotRun none = run_robot(dir.path(), "none", no_fdm, {"--camera", "none"});
+  EXPECT_EQ(none.start["type"], "session_start");
+  EXPECT_EQ(none.start["vision_models"], nlohmann::json::array()) << none.start.dump();
+  EXPECT_EQ(none.models_line, "vision models: none");
+  // UDP head poses from another tracker: no model either.
+  const RobotRun udp = run_robot(dir.path(), "udp", no_fdm,
+                                 {"--head-udp", std::to_string(free_udp_port())});
+  EXPECT_EQ(udp.start["vision_models"], nlohmann::json::array()) << udp.start.dump();
+  EXPECT_EQ(udp.models_line, "vision models: none");
+  // A person camera (a file that opens; the models load at start-up either way): the
+  // defaults' BlazeFace, dlib 68 and the profile cascade…
+  const std::string video = dir.path() + "/person.avi";
+  {
+    cv::VideoWriter w(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30, cv::Size(320, 240));
+    ASSERT_TRUE(w.isOpened());
+    for (int i = 0; i < 10; ++i) w.write(cv::Mat(240, 320, CV_8UC3, cv::Scalar(40, 80, 120)));
+  }
+  const RobotRun cam = run_robot(dir.path(), "cam", no_fdm, {"--camera", video});
+  EXPECT_EQ(cam.start["vision_models"],
+            (nlohmann::json{"blazeface", "dlib68", "profile"}))
+      << cam.start.dump();
+  EXPECT_EQ(cam.models_line, "vision models: blazeface, dlib68, profile");
+  // …and only the Haar cascade with keypoint landmarks and no profile fallback.
+  const RobotRun haar = run_robot(
+      dir.path(), "haar",
+      "vision: {detector: haar, landmarks: keypoints, profile_fallback: false, "
+      "fdm: {device: none}}\n",
+      {"--camera", video});
+  EXPECT_EQ(haar.start["vision_models"], (nlohmann::json{"haar"})) << haar.start.dump();
+  EXPECT_EQ(haar.models_line, "vision models: haar");
 }
 
 TEST(Daemon, FastSimulationIsDeterministicForASeed) {

@@ -125,6 +125,10 @@ struct VisionModelsConfig {
 struct VisionUdpConfig {
   std::string bind = "127.0.0.1";  // loopback: only local trackers may send
   int port = 5005;
+  // The trackers that may send: IPv4 addresses or prefixes (A.B.C.D or A.B.C.D/N), separated by
+  // commas. Datagrams from other sources are dropped, and `eyecontact service-network` lets the
+  // service receive from these (IPAddressAllow=).
+  std::string allow_from = "127.0.0.1";
 };
 struct FdmConfig {
   std::string device = "none";                   // forehead camera (as vision.camera.device)
@@ -322,6 +326,28 @@ std::string check_identifier(std::string_view s);
 // Why `s` cannot be a device port (devices.*.port, eyecontactd --laser-port/--ptu-port), or
 // empty when it can: an absolute device path, none, or tcp:HOST:PORT with PORT in 1–65535.
 std::string check_device_port(std::string_view s);
+
+// Whether the config runs the person camera's head tracker: vision.source camera with a
+// vision.camera.device that is not none.
+bool camera_head_configured(const Config& config);
+// Whether it runs the FDM: vision.fdm.device is not none.
+bool fdm_configured(const Config& config);
+
+// An IPv4 address (length 32) or prefix, host byte order.
+struct Ipv4Prefix {
+  std::uint32_t address = 0;
+  int length = 32;
+  bool contains(std::uint32_t host_order_address) const {
+    const std::uint32_t mask = length == 0 ? 0u : ~std::uint32_t{0} << (32 - length);
+    return (host_order_address & mask) == (address & mask);
+  }
+  bool loopback() const { return length >= 8 && (address >> 24) == 127; }
+  std::string text() const;  // "10.0.0.7" or "10.0.0.0/24"
+};
+// vision.udp.allow_from: one or more A.B.C.D or A.B.C.D/N (N 0–32), separated by commas (spaces
+// around them allowed). Nothing when `s` is not such a list; check_ipv4_prefixes says why.
+std::optional<std::vector<Ipv4Prefix>> parse_ipv4_prefixes(std::string_view s);
+std::string check_ipv4_prefixes(std::string_view s);
 
 // The effective configuration as YAML, with every key (what a session folder keeps).
 std::string emit_config(const Config& config);

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
@@ -72,6 +73,9 @@ class Devices {
   // Ends the plan (a running fault ends: the emulated device comes back); idempotent. Call it
   // before the record writer stops.
   void stop_faults();
+  // The vision models the robot's head tracker and FDM loaded (keys under vision.models, each
+  // once); empty with --sim and without a person camera or FDM.
+  const std::vector<std::string>& vision_models() const { return vision_models_; }
   // The FDM, null when there is none (for stats).
   const vision::ForeheadGazeSource* gaze_source() const { return gaze_.get(); }
 
@@ -82,6 +86,7 @@ class Devices {
   std::unique_ptr<HeadSource> head_;  // the robot's HDTM (vision.source)
   std::unique_ptr<vision::ForeheadGazeSource> gaze_;  // the robot's FDM (vision.fdm.device)
   std::string head_kind_;
+  std::vector<std::string> vision_models_;
   const DeviceHealth* camera_health_ = nullptr;  // the person camera (vision.source camera)
   std::unique_ptr<FaultInjector> injector_;
   std::unique_ptr<scip::UrgEmulator> laser_emulator_;

@@ -12,12 +12,16 @@ struct RealtimeResult {
   bool fifo_granted = false;
   bool memlock_requested = false;
   bool memlock_granted = false;
+  // Granted with MCL_ONFAULT: pages are locked as they are touched (the daemon's own image and
+  // the loop's stack at once), not every page of every mapped library.
+  bool memlock_on_fault = false;
   std::string fifo_error;     // why SCHED_FIFO was refused
-  std::string memlock_error;  // why mlockall was refused
+  std::string memlock_error;  // why mlockall was refused (granted: why the image lock failed)
 };
 
 // Applies to the calling thread (SCHED_FIFO at `priority`, 0 = do not ask) and, for memory
-// locking, to the whole process. Never throws.
+// locking, to the whole process: mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT), the main
+// program's segments mlock()ed and read in, and 256 KiB of the calling thread's stack touched. Never throws.
 RealtimeResult request_realtime(int priority, bool lock_memory);
 // Says once, on the `loop` logger, what was requested and refused (a warning each), so the
 // operator knows the loop runs with normal scheduling or pageable memory.

@@ -8,6 +8,8 @@
 // the daemon sees camera-like timing; a VirtualClock makes that instantaneous) and end once.
 // Threading: one thread (the camera-capture thread) calls everything.
 
+#include <sys/socket.h>
+
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -20,13 +22,28 @@
 
 namespace eyecontact::vision {
 
+// How the IP-policy check of a stream starts its connect: ::connect, or a test's function that
+// fails with a chosen errno.
+using ConnectFn = int (*)(int fd, const sockaddr* address, socklen_t length);
+
 struct CaptureOptions {
   std::string device;
   int width_px = 640;
   int height_px = 480;
   double fps = 30.0;
   double reconnect_interval_s = 1.0;
+  ConnectFn probe_connect = nullptr;  // ip_policy_refusal's connect (null: ::connect)
 };
+
+// Whether the service's IP policy is why a network stream cannot be opened. OpenCV's FFmpeg
+// backend says only that an open failed, so after a failed open of a TCP-borne stream (http,
+// https, rtsp, tcp) CameraCapture tries a plain TCP connect to the URL's host and port (at most
+// `timeout`, then closed): an EPERM — the kernel's answer under systemd's IPAddressDeny= — gives
+// blocked_by_ip_policy's words (core/service_network.hpp) for the warning. Empty for any other
+// outcome, which leaves the reason as unknown as FFmpeg left it, and for udp:// streams, whose
+// refusal (a dropped datagram) no connect can see.
+std::string ip_policy_refusal(const std::string& url, std::chrono::milliseconds timeout,
+                              ConnectFn connect = nullptr);
 
 struct CapturedFrame {
   cv::Mat image;  // BGR; reused by the next read() unless cloned

@@ -9,6 +9,8 @@
 
 #include <chrono>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
@@ -30,6 +32,8 @@ class CameraHeadSource final : public HeadSource {
   bool finished() const { return capture_.finished(); }
   // The last frame's details (faces, ROI), for logs and debugging.
   const HeadFrame& last() const { return last_; }
+  // The models its tracker loaded (keys under vision.models).
+  const std::vector<std::string>& models() const { return tracker_.analyzer().models(); }
 
  private:
   VisionCameraConfig camera_config_;
@@ -52,6 +56,8 @@ class ForeheadFdm {
   const DeviceHealth& health() const { return capture_.health(); }
   bool finished() const { return capture_.finished(); }
   const std::string& device() const { return camera_config_.device; }
+  // The models its detector loaded (keys under vision.models).
+  const std::vector<std::string>& models() const { return detector_.analyzer().models(); }
 
  private:
   VisionCameraConfig camera_config_;
@@ -61,11 +67,16 @@ class ForeheadFdm {
   std::uint64_t last_reconnects_ = 0;
 };
 
+// The models the robot daemon loads for this config (keys under vision.models, each once, in load
+// order): the head tracker's (models_of(AnalyzerOptions::head)) with a person camera
+// (camera_head_configured, core/config.hpp), then the FDM's (models_of(AnalyzerOptions::fdm)). Empty without either: no vision model is loaded.
+std::vector<std::string> models_in_use(const Config& config);
+
 // Loads ahead of time the one slow model that CameraHeadSource and ForeheadFdm would load —
 // dlib's 68-point predictor, 100 MB, ≈0.6–0.9 s here — and keeps it in memory while the handle
 // lives, so that making them later (the daemon's Devices, after the session clock has started)
-// costs only BlazeFace and the cascades (≈30 ms). Null when the config runs no camera pipeline
-// (vision.source is not camera and vision.fdm.device is none, or vision.landmarks: keypoints).
+// costs only BlazeFace and the cascades (≈30 ms). Null when models_in_use has no dlib68 (no
+// person camera and no FDM, or vision.landmarks: keypoints).
 // Throws ModelError like the sources would.
 std::shared_ptr<const void> preload_models(const Config& config);
 

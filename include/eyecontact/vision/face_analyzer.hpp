@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -37,6 +38,11 @@ struct AnalyzerOptions {
   static AnalyzerOptions fdm(const VisionConfig& v);
 };
 
+// The models an analyzer with these options loads, by their key under vision.models, in load
+// order: the detector's (blazeface, haar or lbp), then dlib68 (landmarks: dlib68), then profile
+// (profile_fallback). Nothing else is ever loaded.
+std::vector<std::string> models_of(const AnalyzerOptions& options);
+
 class FaceAnalyzer {
  public:
   explicit FaceAnalyzer(const AnalyzerOptions& options);  // loads the models; throws ModelError
@@ -55,6 +61,8 @@ class FaceAnalyzer {
   bool is_frontal(const HeadPose& pose) const;
   const AnalyzerOptions& options() const { return options_; }
   FaceDetector& detector() { return *detector_; }
+  // The models this analyzer loaded (keys under vision.models, in load order).
+  const std::vector<std::string>& models() const { return models_; }
 
  private:
   FaceResult analyze_face(const cv::Mat& gray, const FaceBox& face, const CameraIntrinsics& k);
@@ -64,6 +72,7 @@ class FaceAnalyzer {
   std::unique_ptr<FaceDetector> detector_;
   std::unique_ptr<Dlib68Landmarker> landmarker_;
   std::unique_ptr<CascadeFaceDetector> profile_;
+  std::vector<std::string> models_;
   cv::Mat gray_;
 };
 

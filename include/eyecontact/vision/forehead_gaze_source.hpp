@@ -61,6 +61,8 @@ class ForeheadGazeSource {
 
   Stats stats() const;
   const std::string& device() const { return fdm_.device(); }
+  // The models its detector loaded (keys under vision.models).
+  const std::vector<std::string>& models() const { return fdm_.models(); }
   // The forehead camera's health (written by the fdm thread, read by the loop).
   const DeviceHealth& health() const { return fdm_.health(); }
   bool finished() const { return finished_.load(std::memory_order_relaxed); }

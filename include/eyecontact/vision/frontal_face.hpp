@@ -54,6 +54,7 @@ class FrontalFaceDetector {
   explicit FrontalFaceDetector(const VisionConfig& v);  // loads the models (ModelError)
   FdmObservation update(const cv::Mat& frame, Nanos stamp, const CameraIntrinsics& k);
   FaceAnalyzer& analyzer() { return analyzer_; }
+  const FaceAnalyzer& analyzer() const { return analyzer_; }
   // Forget the verdict (a camera that was reconnected): "not looking" until on_frames again.
   void reset() { debouncer_.reset(); }
 

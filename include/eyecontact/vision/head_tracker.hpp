@@ -53,6 +53,7 @@ class HeadTracker {
   void reset();
   bool tracking() const { return last_box_.has_value(); }
   FaceAnalyzer& analyzer() { return analyzer_; }
+  const FaceAnalyzer& analyzer() const { return analyzer_; }
 
  private:
   HeadPose filter(const HeadPose& raw, Nanos stamp);

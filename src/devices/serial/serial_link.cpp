@@ -6,13 +6,17 @@
 #include <boost/asio.hpp>
 
 #include <fcntl.h>
+#include <sys/socket.h>
 #include <termios.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <optional>
 
 #include <fmt/format.h>
 
+#include "eyecontact/core/service_network.hpp"
 #include "eyecontact/devices/serial/link.hpp"
 
 namespace eyecontact::serial {
@@ -138,8 +142,9 @@ class SerialLink final : public Link {
 
 class TcpLink final : public Link {
  public:
-  TcpLink(std::string host, unsigned short port)
-      : host_(std::move(host)), port_(port), socket_(io_) {}
+  TcpLink(std::string host, unsigned short port, ConnectFn connect)
+      : host_(std::move(host)), port_(port), connect_(connect ? connect : &::connect),
+        socket_(io_) {}
 
   bool open() override {
     close();
@@ -150,21 +155,28 @@ class TcpLink final : public Link {
       error_ = fmt::format("cannot resolve {}: {}", host_, ec.message());
       return false;
     }
-    auto [cec, unused] = run_with_timeout(io_, socket_, std::chrono::seconds(3), [&](auto handler) {
-      asio::async_connect(socket_, endpoints,
-                          [handler](const boost::system::error_code& e, const auto&) {
-                            handler(e, 0);
-                          });
-    });
-    (void)unused;
-    if (cec) {
-      error_ = fmt::format("cannot connect to {}:{}: {}", host_, port_, cec.message());
+    // Each address in turn, a non-blocking connect() (connect_) awaited for at most 3 s.
+    int policy_errno = 0;
+    std::string last;
+    for (const auto& entry : endpoints) {
+      const asio::ip::tcp::endpoint ep = entry.endpoint();
+      const std::string where = ep.address().is_v6()
+                                    ? fmt::format("[{}]:{}", ep.address().to_string(), ep.port())
+                                    : fmt::format("{}:{}", ep.address().to_string(), ep.port());
+      const int e = connect_one(ep);
+      if (e == 0) {
+        socket_.set_option(asio::ip::tcp::no_delay(true), ec);
+        error_.clear();
+        return true;
+      }
       close();
-      return false;
+      if (e == EPERM) policy_errno = e;
+      last = e == EPERM ? blocked_by_ip_policy("connect to " + where)
+                        : fmt::format("cannot connect to {}: {}", where, std::strerror(e));
+      if (policy_errno) break;  // the same policy refuses the other addresses
     }
-    socket_.set_option(asio::ip::tcp::no_delay(true), ec);
-    error_.clear();
-    return true;
+    error_ = last.empty() ? fmt::format("cannot connect to {}:{}: no address", host_, port_) : last;
+    return false;
   }
 
   void close() override {
@@ -195,7 +207,9 @@ class TcpLink final : public Link {
       asio::async_write(socket_, asio::buffer(bytes.data(), bytes.size()), handler);
     });
     if (ec) {
-      error_ = fmt::format("write {}:{}: {}", host_, port_, ec.message());
+      error_ = ec == boost::system::errc::operation_not_permitted
+                   ? blocked_by_ip_policy(fmt::format("write to {}:{}", host_, port_))
+                   : fmt::format("write {}:{}: {}", host_, port_, ec.message());
       return false;
     }
     return n == bytes.size();
@@ -212,8 +226,33 @@ class TcpLink final : public Link {
   std::string describe() const override { return fmt::format("tcp {}:{}", host_, port_); }
 
  private:
+  // 0 when connected, else the errno of the failure (ETIMEDOUT after 3 s).
+  int connect_one(const asio::ip::tcp::endpoint& ep) {
+    boost::system::error_code ec;
+    socket_.open(ep.protocol(), ec);
+    if (ec) return ec.value();
+    socket_.non_blocking(true, ec);
+    if (ec) return ec.value();
+    if (connect_(socket_.native_handle(), ep.data(), static_cast<socklen_t>(ep.size())) == 0)
+      return 0;
+    if (errno != EINPROGRESS) return errno;
+    auto [wec, unused] = run_with_timeout(io_, socket_, std::chrono::seconds(3), [&](auto handler) {
+      socket_.async_wait(asio::ip::tcp::socket::wait_write,
+                         [handler](const boost::system::error_code& e) { handler(e, 0); });
+    });
+    (void)unused;
+    if (wec == asio::error::timed_out) return ETIMEDOUT;
+    if (wec) return wec.value();
+    int so_error = 0;
+    socklen_t len = sizeof so_error;
+    if (::getsockopt(socket_.native_handle(), SOL_SOCKET, SO_ERROR, &so_error, &len) != 0)
+      return errno;
+    return so_error;
+  }
+
   std::string host_;
   unsigned short port_;
+  ConnectFn connect_;
   asio::io_context io_;
   asio::ip::tcp::socket socket_;
   std::string error_;
@@ -225,8 +264,8 @@ std::unique_ptr<Link> make_serial_link(std::string path, unsigned baud) {
   return std::make_unique<SerialLink>(std::move(path), baud);
 }
 
-std::unique_ptr<Link> make_tcp_link(std::string host, unsigned short port) {
-  return std::make_unique<TcpLink>(std::move(host), port);
+std::unique_ptr<Link> make_tcp_link(std::string host, unsigned short port, ConnectFn connect) {
+  return std::make_unique<TcpLink>(std::move(host), port, connect);
 }
 
 }  // namespace eyecontact::serial

@@ -6,11 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <chrono>
 #include <iostream>
 #include <string>
 
 #include "eyecontact/vision/camera_capture.hpp"
+#include "test_support/log_capture.hpp"
 #include "test_support/mjpeg_server.hpp"
 
 namespace eyecontact::vision {
@@ -76,6 +78,53 @@ TEST(CameraStream, AVanishedNetworkCameraIsAFaultAndIsReconnected) {
   EXPECT_LT(recovered_s, 3.0);
   std::cout << "network camera: gone noticed after " << noticed_s << " s, frames again "
             << recovered_s << " s after it came back\n";
+}
+
+// OpenCV's FFmpeg backend says only that an open failed. Under systemd a camera whose address
+// the unit does not allow is refused with EPERM (injected here at the check's connect): the
+// warning then names the policy and what to run.
+int refuse_as_the_ip_policy(int, const sockaddr*, socklen_t) {
+  errno = EPERM;
+  return -1;
+}
+int refuse_as_a_closed_port(int, const sockaddr*, socklen_t) {
+  errno = ECONNREFUSED;
+  return -1;
+}
+
+TEST(CameraStream, AStreamTheServicesIpPolicyRefusesIsNamedInTheWarning) {
+  EXPECT_EQ(ip_policy_refusal("http://127.0.0.1:8080/v", 200ms, &refuse_as_the_ip_policy),
+            "connect to 127.0.0.1:8080 (from http://127.0.0.1:8080/v): blocked by the service's IP "
+            "policy (IPAddressAllow); run `eyecontact service-network` and install its drop-in "
+            "(README \"Running it as a service\")");
+  EXPECT_EQ(ip_policy_refusal("rtsp://127.0.0.1/s", 200ms, &refuse_as_a_closed_port), "");
+  EXPECT_EQ(ip_policy_refusal("udp://127.0.0.1:1234", 200ms, &refuse_as_the_ip_policy), "");
+  EXPECT_EQ(ip_policy_refusal("/dev/video0", 200ms, &refuse_as_the_ip_policy), "");
+
+  // Nothing listens on the port, so FFmpeg's open fails; the check's connect says EPERM.
+  test_support::LogCapture log("camera");
+  SteadyClock clock;
+  const std::string url = "http://127.0.0.1:" + std::to_string(free_port()) + "/video.mjpg";
+  CaptureOptions o{url, 320, 240, 30.0, 0.5};
+  o.probe_connect = &refuse_as_the_ip_policy;
+  CameraCapture cap(o, clock);
+  EXPECT_FALSE(cap.connect());
+  const auto warnings = log.at(spdlog::level::warn);
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_NE(warnings.back().text.find("cannot open (attempt 1): connect to 127.0.0.1:"),
+            std::string::npos)
+      << warnings.back().text;
+  EXPECT_NE(warnings.back().text.find("blocked by the service's IP policy (IPAddressAllow)"),
+            std::string::npos)
+      << warnings.back().text;
+  // Without the policy the warning says what it always said.
+  test_support::LogCapture plain_log("camera");
+  CameraCapture plain(CaptureOptions{url, 320, 240, 30.0, 0.5}, clock);
+  EXPECT_FALSE(plain.connect());
+  const auto plain_warnings = plain_log.at(spdlog::level::warn);
+  ASSERT_FALSE(plain_warnings.empty());
+  EXPECT_EQ(plain_warnings.back().text.find("IP policy"), std::string::npos)
+      << plain_warnings.back().text;
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 // threads only. A Link reports trouble as values (ReadStatus, error text), never by throwing, so
 // that a pulled cable is "normal weather" a driver reconnects from.
 
+#include <sys/socket.h>
+
 #include <chrono>
 #include <cstddef>
 #include <memory>
@@ -53,7 +55,15 @@ class Link {
 // A serial port (termios device or pty slave) driven through Boost.Asio: 8N1, raw, no flow
 // control. Asio stays inside src/devices/serial/ (its headers are slow to compile).
 std::unique_ptr<Link> make_serial_link(std::string path, unsigned baud);
-// A TCP connection to host:port (SCIP over Ethernet).
-std::unique_ptr<Link> make_tcp_link(std::string host, unsigned short port);
+// How a TCP link starts connecting its (non-blocking) socket: ::connect unless a test puts in a
+// function that fails with a chosen errno — EPERM, as the kernel's cgroup IP filter answers under
+// systemd's IPAddressDeny= — without any traffic.
+using ConnectFn = int (*)(int fd, const sockaddr* address, socklen_t length);
+// A TCP connection to host:port (SCIP over Ethernet). A connect or write that the service's IP
+// policy refuses (EPERM) is reported in the words of blocked_by_ip_policy
+// (core/service_network.hpp).
+std::unique_ptr<Link> make_tcp_link(std::string host, unsigned short port,
+                                    ConnectFn connect = nullptr);
+
 
 }  // namespace eyecontact::serial

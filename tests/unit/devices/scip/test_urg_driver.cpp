@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "eyecontact/devices/scip/urg_driver.hpp"
 #include "eyecontact/devices/scip/urg_emulator.hpp"
 #include "eyecontact/devices/serial/link.hpp"
+#include "test_support/log_capture.hpp"
 #include "test_support/temp_dir.hpp"
 
 namespace eyecontact::scip {
@@ -411,6 +413,30 @@ TEST(UrgDriverNoDevice, ReadTimesOutWithoutThrowingOrStorming) {
   EXPECT_GE(s.open_failures, 3u);  // 0, 0.1, 0.3, 0.7 s
   EXPECT_LE(s.open_failures, 5u);
   EXPECT_NE(d.last_error().find("No such file"), std::string::npos) << d.last_error();
+}
+
+// Under systemd an Ethernet laser whose address the unit does not allow is refused by the
+// kernel with EPERM on connect (injected here at the link): the operator log says so plainly and
+// names what to run, once per distinct reason.
+int refuse_as_the_ip_policy(int, const sockaddr*, socklen_t) {
+  errno = EPERM;
+  return -1;
+}
+
+TEST(UrgDriverNoDevice, AnEthernetLaserBlockedByTheServicesIpPolicyIsLoggedAsSuch) {
+  test_support::LogCapture log("laser");
+  SteadyClock clock;
+  UrgDriver d(serial::make_tcp_link("127.0.0.1", 10940, &refuse_as_the_ip_policy), clock);
+  EXPECT_FALSE(d.connect());
+  EXPECT_FALSE(d.connect());
+  const auto warnings = log.at(spdlog::level::warn);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].text.find("connect failed: "), std::string::npos) << warnings[0].text;
+  EXPECT_NE(warnings[0].text.find("connect to 127.0.0.1:10940: blocked by the service's IP policy "
+                                  "(IPAddressAllow); run `eyecontact service-network`"),
+            std::string::npos)
+      << warnings[0].text;
+  EXPECT_NE(d.last_error().find("IPAddressAllow"), std::string::npos) << d.last_error();
 }
 
 // ----- the clock mapping on its own (pure) ---------------------------------------------------

@@ -7,6 +7,7 @@
 #include <netinet/in.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -143,6 +144,33 @@ TEST(TcpLink, TalksToALoopbackPeerAndSeesItClose) {
   EXPECT_EQ(r.status, ReadStatus::kClosed);
   peer.join();
   ::close(srv);
+}
+
+// What the kernel's cgroup IP filter answers under systemd's IPAddressDeny=: EPERM, at once.
+int refuse_as_the_ip_policy(int, const sockaddr*, socklen_t) {
+  errno = EPERM;
+  return -1;
+}
+int refuse_as_a_closed_port(int, const sockaddr*, socklen_t) {
+  errno = ECONNREFUSED;
+  return -1;
+}
+
+TEST(TcpLink, AConnectTheServicesIpPolicyRefusesSaysSoAndNamesWhatToRun) {
+  auto link = make_tcp_link("127.0.0.1", 10940, &refuse_as_the_ip_policy);
+  EXPECT_FALSE(link->open());
+  EXPECT_FALSE(link->is_open());
+  EXPECT_EQ(link->error(),
+            "connect to 127.0.0.1:10940: blocked by the service's IP policy (IPAddressAllow); run "
+            "`eyecontact service-network` and install its drop-in (README \"Running it as a "
+            "service\")");
+  // The UrgDriver logs the link's words (tests/unit/devices/scip/test_urg_driver.cpp).
+}
+
+TEST(TcpLink, OtherConnectFailuresKeepTheirOwnWords) {
+  auto link = make_tcp_link("127.0.0.1", 10940, &refuse_as_a_closed_port);
+  EXPECT_FALSE(link->open());
+  EXPECT_EQ(link->error(), "cannot connect to 127.0.0.1:10940: Connection refused");
 }
 
 }  // namespace
