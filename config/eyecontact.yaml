@@ -17,7 +17,9 @@ loop:                     # the central state-machine tick
   rate_hz: 30             # 1 … 1000: tick rate (paper §4.2: 30 frames/s)
   realtime_priority: 40   # 0 … 99: SCHED_FIFO priority of the loop thread; 0 = do not ask.
                           # Refused without CAP_SYS_NICE / LimitRTPRIO: one warning, then it runs on.
-  lock_memory: true       # mlockall() so no page fault stalls the tick; refused = one warning
+  lock_memory: true       # mlockall() so no page is paged out under the tick: what the daemon
+                          # touches is locked as it comes in (MCL_ONFAULT), its own code and the
+                          # loop's stack at once (README "The 30 Hz loop"); refused = one warning
   overrun_warn_interval_s: 5   # 0.1 … 3600: at most one overrun warning per interval
 
 queues:                   # capacities of the hand-offs between threads, fixed at start-up

@@ -17,6 +17,7 @@
 #include "eyecontact/vision/camera_sources.hpp"
 #include "eyecontact/vision/udp_head_source.hpp"
 #include "photos.hpp"
+#include "test_support/log_capture.hpp"
 #include "test_support/temp_dir.hpp"
 
 namespace eyecontact::vision {
@@ -128,6 +129,35 @@ TEST(UdpHeadSource, AcceptsValidDatagramsAndCountsTheRest) {
   EXPECT_EQ(source.stats().by_error[static_cast<std::size_t>(DatagramError::kTooLong)], 1u);
   EXPECT_EQ(source.stats().out_of_order, 1u);
   EXPECT_EQ(source.stats().accepted, 2u);
+  ::close(fd);
+}
+
+TEST(UdpHeadSource, DatagramsFromOutsideAllowFromAreDroppedWithAWarningNamingTheKey) {
+  // The trackers allowed are on other PCs: this machine's loopback is not among them.
+  test_support::LogCapture log("head");
+  Config c;
+  c.vision.udp.port = 0;
+  c.vision.udp.allow_from = "10.0.0.7, 192.168.2.0/24";
+  VirtualClock clock(Nanos{5'000'000'000});
+  UdpHeadSource source(c, clock);
+  const int fd = udp_sender();
+  ASSERT_GE(fd, 0);
+  send_to(fd, source.port(), "ECHEAD 1 1 room 1 0.4 0.1 1.1 12 -4 2 0.7\n");
+  HeadObservation o;
+  for (int i = 0; i < 50 && source.refused() == 0; ++i) EXPECT_FALSE(source.read(o, 20ms));
+  EXPECT_EQ(source.refused(), 1u);
+  EXPECT_EQ(source.stats().accepted, 0u);
+  const auto warnings = log.at(spdlog::level::warn);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].text,
+            "udp head datagram from 127.0.0.1 dropped: not in vision.udp.allow_from (10.0.0.7, "
+            "192.168.2.0/24); 1 so far");
+  // A prefix that holds the sender lets it in.
+  c.vision.udp.allow_from = "10.0.0.7, 127.0.0.0/8";
+  UdpHeadSource open_source(c, clock);
+  send_to(fd, open_source.port(), "ECHEAD 1 1 room 1 0.4 0.1 1.1 12 -4 2 0.7\n");
+  ASSERT_TRUE(open_source.read(o, 1000ms));
+  EXPECT_EQ(open_source.refused(), 0u);
   ::close(fd);
 }
 
