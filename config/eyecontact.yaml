@@ -17,7 +17,9 @@ loop:                     # the central state-machine tick
   rate_hz: 30             # 1 … 1000: tick rate (paper §4.2: 30 frames/s)
   realtime_priority: 40   # 0 … 99: SCHED_FIFO priority of the loop thread; 0 = do not ask.
                           # Refused without CAP_SYS_NICE / LimitRTPRIO: one warning, then it runs on.
-  lock_memory: true       # mlockall() so no page fault stalls the tick; refused = one warning
+  lock_memory: true       # mlockall() so no page is paged out under the tick: what the daemon
+                          # touches is locked as it comes in (MCL_ONFAULT), its own code and the
+                          # loop's stack at once (README "The 30 Hz loop"); refused = one warning
   overrun_warn_interval_s: 5   # 0.1 … 3600: at most one overrun warning per interval
 
 queues:                   # capacities of the hand-offs between threads, fixed at start-up
@@ -79,7 +81,9 @@ body:                     # body tracking (BTM, paper §4.2): ellipse model + pa
 vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; README "Vision"
   source: camera          # camera | udp | none: where head observations come from
   camera:                 # the person-facing camera; its pose in the room is frames.camera
-    device: /dev/video0   # V4L2 device, camera index (0), video file, or image pattern (img/%04d.png)
+    device: /dev/video0   # V4L2 device, camera index (0), video file, image pattern (img/%04d.png),
+                          # network stream (http://HOST[:PORT]/…, rtsp://…), or none (no camera:
+                          # no vision model is loaded for the head tracker)
     width_px: 640         # requested frame size
     height_px: 480
     fps: 30               # 1 … 240 (paper §4.2: 30 frames/s); also the pace of file playback
@@ -114,6 +118,12 @@ vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; R
   udp:                    # vision.source: udp — head-pose datagrams (format: README "Vision")
     bind: 127.0.0.1       # IPv4 address; loopback = only trackers on this machine
     port: 5005            # 1 … 65535
+    allow_from: 127.0.0.1 # the trackers that may send: IPv4 addresses or prefixes, comma-
+                          # separated (10.0.0.7, 192.168.1.0/24); datagrams from any other
+                          # source are dropped with a warning. A tracker on another PC needs its
+                          # address here, bind set to an address it can reach (or 0.0.0.0), and,
+                          # under systemd, `eyecontact service-network`'s drop-in (README
+                          # "Running it as a service")
   fdm:                    # "a face looks at me" on the forehead camera (paper §4.3)
     device: none          # forehead camera, as camera.device; none = FDM off. Must be
                           # another device than camera.device; if it cannot be opened at

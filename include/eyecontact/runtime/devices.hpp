@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
@@ -80,6 +81,9 @@ class Devices {
   // The PTU as its driver found it at the last bring-up, with the reach of HT, HS and AWAY;
   // null without a PTU or before it came up. Only while no stage thread runs.
   const ptu::PtuDriver* ptu_driver() const { return ptu_.get(); }
+  // The vision models the robot's head tracker and FDM loaded (keys under vision.models, each
+  // once); empty with --sim and without a person camera or FDM.
+  const std::vector<std::string>& vision_models() const { return vision_models_; }
   // The FDM, null when there is none (for stats).
   const vision::ForeheadGazeSource* gaze_source() const { return gaze_.get(); }
 
@@ -90,6 +94,7 @@ class Devices {
   std::unique_ptr<HeadSource> head_;  // the robot's HDTM (vision.source)
   std::unique_ptr<vision::ForeheadGazeSource> gaze_;  // the robot's FDM (vision.fdm.device)
   std::string head_kind_;
+  std::vector<std::string> vision_models_;
   const DeviceHealth* camera_health_ = nullptr;  // the person camera (vision.source camera)
   std::unique_ptr<FaultInjector> injector_;
   std::unique_ptr<scip::UrgEmulator> laser_emulator_;
