@@ -12,6 +12,7 @@ std::string_view to_string(DeviceFault f) {
     case DeviceFault::kGarbage: return "garbage";
     case DeviceFault::kHardware: return "hardware_error";
     case DeviceFault::kLostSettings: return "lost_settings";
+    case DeviceFault::kBusy: return "busy";
   }
   return "unknown";
 }
@@ -58,8 +59,15 @@ void FaultMonitor::tick(Nanos t, const std::array<HealthSnapshot, kWatchedDevice
         d.state = State::kDown;
         d.what = s.last;
         d.down_since = t;
+        d.busy = false;
         d.faulted = true;
         fault_record(t, which, d.what, false, nullptr, 0);
+      } else if (s.last == DeviceFault::kBusy && d.what != DeviceFault::kBusy && !d.busy) {
+        // Down already (unplugged, silent …) and now another process owns the port: a fault of
+        // its own, with its own recovery record below.
+        d.busy = true;
+        d.busy_since = t;
+        fault_record(t, which, DeviceFault::kBusy, false, nullptr, 0);
       }
     }
     // Back: a scan, a reply, a frame since the failure.
@@ -67,6 +75,11 @@ void FaultMonitor::tick(Nanos t, const std::array<HealthSnapshot, kWatchedDevice
       if (d.state == State::kDown) {
         const Nanos down_for = t - d.down_since;
         fault_record(t, which, d.what, true, &down_for, 0);
+        if (d.busy) {
+          const Nanos busy_for = t - d.busy_since;
+          fault_record(t, which, DeviceFault::kBusy, true, &busy_for, 0);
+          d.busy = false;
+        }
         d.settle_until = t + settle;
       }
       d.state = State::kUp;

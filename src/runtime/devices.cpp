@@ -23,13 +23,21 @@ namespace eyecontact {
 
 namespace {
 
-std::unique_ptr<serial::Link> make_link(const std::string& port, int baud) {
+// The link to a configured port. A serial port is opened here, at start-up, and stays open for
+// the driver (with its lock: one owner per port): a port that another process owns (a second
+// eyecontactd, an `eyecontact probe`) throws, so the daemon refuses to start instead of
+// fighting over the device. A port that is absent or fails otherwise is the driver's to report
+// and retry. A tcp:HOST:PORT sensor is not a file: nothing to lock, connected by the driver.
+std::unique_ptr<serial::Link> make_link(const std::string& port, int baud, const char* device) {
   if (port.rfind("tcp:", 0) == 0) {
     const auto colon = port.rfind(':');
     return serial::make_tcp_link(port.substr(4, colon - 4),
                                  static_cast<unsigned short>(std::stoi(port.substr(colon + 1))));
   }
-  return serial::make_serial_link(port, static_cast<unsigned>(baud));
+  auto link = serial::make_serial_link(port, static_cast<unsigned>(baud));
+  if (!link->open() && link->busy())
+    throw std::runtime_error(fmt::format("{} port {}", device, link->error()));
+  return link;
 }
 
 // The simulated person in the laser's own frame, as the emulator's scene wants it.
@@ -116,17 +124,20 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
     pe.params.power_up_homing = from_seconds(c.sim.homing_s);
     ptu_emulator_ = std::make_unique<ptu::PtuEmulator>(pe, clock);
   }
+  // Both ports are taken before either driver exists, so a busy one refuses the start before a
+  // driver has said anything to its device.
+  if (laser_port_ != "none" && !laser_link)
+    laser_link = make_link(laser_port_, c.devices.laser.baud, "laser");
+  if (ptu_port_ != "none" && !ptu_link) ptu_link = make_link(ptu_port_, c.devices.ptu.baud, "PTU");
   if (laser_port_ != "none") {
     scip::UrgDriverConfig dc;
     if (c.devices.capture) dc.capture_path = (folder / "laser.scip").string();
-    if (!laser_link) laser_link = make_link(laser_port_, c.devices.laser.baud);
     laser_ = std::make_unique<scip::UrgDriver>(std::move(laser_link),
                                                laser_clock_ ? *laser_clock_ : clock, dc);
   }
   if (ptu_port_ != "none") {
     ptu::PtuDriverOptions po;
     if (c.devices.capture) po.capture_path = (folder / "ptu.log").string();
-    if (!ptu_link) ptu_link = make_link(ptu_port_, c.devices.ptu.baud);
     ptu_ = std::make_unique<ptu::PtuDriver>(std::move(ptu_link), ptu_clock_ ? *ptu_clock_ : clock,
                                             po);
   }

@@ -6,7 +6,9 @@
 //
 // Counting: `downs` counts failures — a working device that stops, or a device that fails before
 // it ever worked (absent at start-up). Retries while it stays down are not counted again, so a
-// pulled cable is one fault however many reopen attempts the backoff makes.
+// pulled cable is one fault however many reopen attempts the backoff makes. One exception: a
+// reopen that finds the port owned by another process (kBusy) is news while the device is down
+// for another reason — someone else has taken the robot's device — so it counts once more.
 
 #include <atomic>
 #include <cstdint>
@@ -23,6 +25,7 @@ enum class DeviceFault : std::uint8_t {
   kGarbage,      // replies that are not what the protocol allows (dropped, resynchronised)
   kHardware,     // the device reports its own malfunction (URG status 50..97)
   kLostSettings, // the device answers as after a power cycle (PTU echo/verbose back on)
+  kBusy,         // the port is owned (locked) by another process: a second daemon or a probe
 };
 std::string_view to_string(DeviceFault f);
 
@@ -38,12 +41,15 @@ class DeviceHealth {
   // Driver thread. The device works (again).
   void up() {
     failing_ = false;
+    busy_counted_ = false;
     up_.store(true, std::memory_order_release);
   }
   // Driver thread. The device stopped working (or failed before it worked), for `why`.
   void down(DeviceFault why) {
-    if (failing_) return;  // already counted: a retry that failed again
+    // Already counted: a retry that failed again — unless it is the first busy of this outage.
+    if (failing_ && (why != DeviceFault::kBusy || busy_counted_)) return;
     failing_ = true;
+    busy_counted_ = why == DeviceFault::kBusy;
     last_.store(static_cast<std::uint8_t>(why), std::memory_order_relaxed);
     up_.store(false, std::memory_order_relaxed);
     downs_.fetch_add(1, std::memory_order_release);
@@ -66,7 +72,8 @@ class DeviceHealth {
   std::atomic<std::uint8_t> last_{0};
   std::atomic<std::uint64_t> downs_{0};
   std::atomic<std::uint64_t> garbage_{0};
-  bool failing_ = false;  // driver thread only
+  bool failing_ = false;       // driver thread only
+  bool busy_counted_ = false;  // driver thread only: this outage's kBusy is counted
 };
 
 }  // namespace eyecontact

@@ -5,7 +5,9 @@
 //     {device, what, recovered:true, down_s} when it works again (both in one tick when a
 //     failure and its recovery fall between two ticks); garbage is one record
 //     {device, what:"garbage", recovered:true, count} per device and garbage_report_s at most,
-//     since the driver resynchronised and carried on;
+//     since the driver resynchronised and carried on; a device that is down already and then
+//     finds its port owned by another process gets a `busy` record of its own (and its own
+//     recovery record when it works again), since someone else has taken the device;
 //   - decides the FSM's hold: held while a watched device is down, has not come up yet, or had a
 //     fault less than settle_s ago; writes `hold` {phase:"start", devices[]} and
 //     {phase:"end", held_s} around each hold that follows a fault (a device that is merely still
@@ -61,6 +63,8 @@ class FaultMonitor {
     HealthSnapshot prev;
     DeviceFault what = DeviceFault::kNone;
     Nanos down_since{0};
+    bool busy = false;  // a `busy` fault opened while down for another reason
+    Nanos busy_since{0};
     Nanos settle_until{0};
     bool faulted = false;          // had a fault since the session started
     std::uint64_t garbage_pending = 0;

@@ -40,7 +40,9 @@ class ForeheadGazeSource;
 
 class Devices {
  public:
-  // sim: start the emulators first. Throws std::runtime_error when an emulator cannot be made.
+  // sim: start the emulators first. Throws std::runtime_error when an emulator cannot be made,
+  // or when a configured serial port is owned by another process (busy: the message names the
+  // port and the owner's PID); the ports are taken here and kept for the drivers.
   // sim + lockstep (`--sim --fast`): no ptys and no emulator threads; the drivers talk to the
   // device models in-process (serial::ModelLink), each device on its own DeviceClock following
   // `clock` (the session's virtual clock).

@@ -50,6 +50,7 @@ int run_emulate_ptu(const EmulatePtuFlags& f) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);  // the terminal it ran in went away
 
   eyecontact::SteadyClock clock;
   try {

@@ -76,20 +76,24 @@ int run_emulate_urg(const EmulateUrgOptions& o) {
   cfg.unplug_after_s = o.unplug_after;
   cfg.replug_after_s = o.replug_after;
 
-  SteadyClock clock;
-  std::optional<scip::UrgEmulator> emulator;
-  try {
-    emulator.emplace(cfg, scene, clock);
-  } catch (const std::exception& e) {
-    std::cerr << "eyecontact emulate urg: cannot create the pty at " << o.link << ": " << e.what()
-              << "\n";
-    return 1;
-  }
+  // Before the link exists: a stop signal from now on ends the loop, and the destructor removes
+  // the link (SIGINT, SIGTERM, SIGHUP never leave it behind).
   struct sigaction sa {};
   sa.sa_handler = emulate_urg_on_stop_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);  // the terminal it ran in went away
+  SteadyClock clock;
+  std::optional<scip::UrgEmulator> emulator;
+  try {
+    emulator.emplace(cfg, scene, clock);
+  } catch (const std::exception& e) {
+    // Includes a link that a running emulator owns (PtyDevice): refused, named, left alone.
+    std::cerr << "eyecontact emulate urg: cannot create the pty at " << o.link << ": " << e.what()
+              << "\n";
+    return 1;
+  }
 
   std::cout << "URG-04LX emulator on " << o.link << " -> " << emulator->slave_path()
             << " (boots in " << (o.boot_scip2 ? "SCIP 2.0" : "SCIP 1.1") << ", "

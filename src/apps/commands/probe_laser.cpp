@@ -1,6 +1,8 @@
 // `eyecontact probe laser --port PATH | --tcp HOST:PORT [--scans N] [--json]`: brings a URG-04LX
 // up with the daemon's own driver (UrgDriver) and prints what it says about itself (PP, VV, II)
-// and N scans. Exit 0 ok, 1 the device failed, 2 bad flags (see `eyecontact --help`).
+// and N scans. Exit 0 ok, 1 the device failed or its port is owned by another process (a running
+// eyecontactd: the probe takes the port's lock like the daemon, SerialLink), 2 bad flags (see
+// `eyecontact --help`).
 
 #include <algorithm>
 #include <charconv>
@@ -43,6 +45,7 @@ nlohmann::json errors_json(const eyecontact::scip::UrgDriver::Stats& s) {
           {"link_closed", s.link_closed},
           {"link_errors", s.link_errors},
           {"open_failures", s.open_failures},
+          {"busy", s.busy},
           {"connect_failures", s.connect_failures},
           {"silences", s.silences},
           {"reconnects", s.reconnects},
@@ -86,6 +89,12 @@ int run_probe_laser(const ProbeLaserOptions& o) {
   SteadyClock clock;
   scip::UrgDriver driver(std::move(link), clock, cfg);
   if (!driver.connect()) {
+    if (driver.stats().busy > 0) {
+      // One owner per port: a probe never talks through a port a daemon is using.
+      std::cerr << "eyecontact probe laser: " << driver.last_error()
+                << "; not probing a port that another program uses\n";
+      return 1;
+    }
     std::cerr << "eyecontact probe laser: no URG-04LX on " << where << ": " << driver.last_error()
               << "\n";
     return 1;

@@ -1,7 +1,8 @@
 // `eyecontact probe ptu --port PATH [--baud N] [--pan DEG] [--tilt DEG] [--json]`: brings a
 // PTU-D46 up the way the daemon does (PtuDriver), prints what it says about itself (firmware,
 // resolution, limits, position) and optionally moves it. A target outside the unit's limits is
-// refused before anything is sent (SPEC "Hardware facts").
+// refused before anything is sent (SPEC "Hardware facts"). Like the daemon, the probe owns the port
+// while it runs (SerialLink's lock): a port another process owns is refused at once (exit 1).
 
 #include <cmath>
 #include <iostream>
@@ -51,6 +52,9 @@ int run_probe_ptu(const ProbePtuFlags& f) {
     return 1;
   };
   if (!driver.start()) {
+    // One owner per port: a probe never talks through a port a daemon is using.
+    if (driver.stats().busy > 0)
+      return fail(driver.last_error() + "; not probing a port that another program uses");
     return fail(fmt::format("no PTU-D46 answered on {} within {:.0f} s ({})", f.port,
                             f.startup_timeout_s,
                             driver.last_error().empty() ? "no proper answer" : driver.last_error()));

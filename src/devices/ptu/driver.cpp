@@ -435,6 +435,12 @@ bool PtuDriver::bring_up_once() {
   bring_up_fault_ = DeviceFault::kOpenFailed;
   if (!link_->is_open()) {
     if (!link_->open()) {
+      if (link_->busy()) {
+        // Another process owns the port (a second daemon, a probe): never talk through it.
+        ++stats_.busy;
+        bring_up_fault_ = DeviceFault::kBusy;
+        if (link_->error() != last_error_) log()->warn("PTU port {}", link_->error());
+      }
       last_error_ = link_->error();
       return false;
     }
@@ -507,6 +513,8 @@ bool PtuDriver::start() {
       log()->info("PTU ready after {:.2f} s", to_seconds(clock_.now() - t0));
       return true;
     }
+    // A busy port does not come free by waiting for the unit: give up now (the owner is named).
+    if (bring_up_fault_ == DeviceFault::kBusy) break;
     if (clock_.now() + options_.startup_retry >= deadline) break;
     log()->debug("PTU not ready yet ({}); retrying", last_error_.empty() ? "no proper answer"
                                                                          : last_error_);
@@ -514,9 +522,12 @@ bool PtuDriver::start() {
   }
   link_->close();
   health_.down(bring_up_fault_);
-  log()->error("PTU on {} did not come up within {:.0f} s ({}); will keep trying",
-               link_->describe(), to_seconds(options_.startup_timeout),
-               last_error_.empty() ? "no proper answer" : last_error_);
+  if (bring_up_fault_ == DeviceFault::kBusy)
+    log()->error("PTU on {} is not ours ({}); will keep trying", link_->describe(), last_error_);
+  else
+    log()->error("PTU on {} did not come up within {:.0f} s ({}); will keep trying",
+                 link_->describe(), to_seconds(options_.startup_timeout),
+                 last_error_.empty() ? "no proper answer" : last_error_);
   next_reconnect_ = clock_.now() + backoff_;
   return false;
 }
@@ -563,6 +574,7 @@ void PtuDriver::try_reconnect() {
   // A fault (counted once): after a link loss, a unit that is absent, or one that has not come
   // up within the start-up timeout. A unit still homing at start-up is only coming up.
   if (ever_connected_ || bring_up_fault_ == DeviceFault::kOpenFailed ||
+      bring_up_fault_ == DeviceFault::kBusy ||
       clock_.now() - first_attempt_ >= options_.startup_timeout)
     health_.down(bring_up_fault_);
   backoff_ = std::min(backoff_ * 2, options_.reconnect_backoff_max);

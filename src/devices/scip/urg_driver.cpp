@@ -382,8 +382,16 @@ bool UrgDriver::start_up() {
   parser_.reset();
   rx_begin_ = rx_end_ = 0;
   connect_fault_ = DeviceFault::kOpenFailed;
-  if (!link_->open()) {
-    ++stats_.open_failures;
+  // A link opened already (the daemon takes its ports at start-up, to refuse a busy one) is used
+  // as it is: reopening would let go of the port's lock for a moment.
+  if (!link_->is_open() && !link_->open()) {
+    if (link_->busy()) {
+      // Another process owns the port (a second daemon, a probe): retried with the backoff.
+      ++stats_.busy;
+      connect_fault_ = DeviceFault::kBusy;
+    } else {
+      ++stats_.open_failures;
+    }
     set_error(link_->error());
     return false;
   }

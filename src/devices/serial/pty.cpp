@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <pty.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
@@ -10,14 +11,64 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 #include <system_error>
+
+#include "eyecontact/devices/serial/link.hpp"
 
 namespace eyecontact::serial {
 
-PtyDevice::PtyDevice(std::string link_path) : link_path_(std::move(link_path)) { create(); }
+PtyDevice::PtyDevice(std::string link_path) : link_path_(std::move(link_path)) {
+  own_link();
+  try {
+    create();
+  } catch (...) {
+    release_link();
+    throw;
+  }
+}
 
 PtyDevice::~PtyDevice() {
   unplug();
+  release_link();
+}
+
+void PtyDevice::own_link() {
+  const std::string lock = lock_path();
+  // A few rounds: the previous owner may remove its lock file between our open and our flock.
+  for (int round = 0; round < 3; ++round) {
+    const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd < 0) throw std::system_error(errno, std::generic_category(), "open " + lock);
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      ::close(fd);
+      if (err == EWOULDBLOCK)
+        throw std::runtime_error(link_path_ + " belongs to a running emulator (" +
+                                 describe_lock_holder(lock) + ", holding " + lock +
+                                 "); refusing to take it over");
+      throw std::system_error(err, std::generic_category(), "flock " + lock);
+    }
+    // Only a lock on the file that is at the path now counts (not one its owner just removed).
+    struct stat held {}, now {};
+    if (::fstat(fd, &held) == 0 && ::stat(lock.c_str(), &now) == 0 && held.st_dev == now.st_dev &&
+        held.st_ino == now.st_ino) {
+      const std::string pid = std::to_string(::getpid()) + "\n";
+      // The PID in the file is for people reading it; the lock is what counts.
+      (void)!::ftruncate(fd, 0);
+      (void)!::write(fd, pid.data(), pid.size());
+      link_lock_ = fd;
+      return;
+    }
+    ::close(fd);
+  }
+  throw std::runtime_error("cannot take " + lock + ": it keeps being replaced");
+}
+
+void PtyDevice::release_link() {
+  if (link_lock_ < 0) return;
+  ::unlink(lock_path().c_str());  // while still locked: nobody takes over a file that goes
+  ::close(link_lock_);
+  link_lock_ = -1;
 }
 
 void PtyDevice::create() {

@@ -6,10 +6,23 @@
 #include <boost/asio.hpp>
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+// The function-like macros major()/minor() would reach the files a unity build puts after this
+// one; gnu_dev_major()/gnu_dev_minor() are what they stand for.
+#undef major
+#undef minor
 #include <termios.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <optional>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -49,16 +62,39 @@ ReadStatus classify(const boost::system::error_code& ec) {
   return ReadStatus::kError;
 }
 
+// UNIX98 pseudo-terminal slaves (/dev/pts/N): majors 136..143 (Linux's UNIX98_PTY_SLAVE_MAJOR and
+// the seven after it).
+constexpr unsigned kPtySlaveMajorFirst = 136;
+constexpr unsigned kPtySlaveMajorLast = 143;
+
+bool is_pty_slave(int fd) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISCHR(st.st_mode)) return false;
+  const unsigned m = gnu_dev_major(st.st_rdev);
+  return m >= kPtySlaveMajorFirst && m <= kPtySlaveMajorLast;
+}
+
 class SerialLink final : public Link {
  public:
   SerialLink(std::string path, unsigned baud) : path_(std::move(path)), baud_(baud), port_(io_) {}
 
   bool open() override {
     close();
+    busy_ = false;
     boost::system::error_code ec;
     port_.open(path_, ec);
     if (ec) {
-      error_ = fmt::format("cannot open {}: {}", path_, ec.message());
+      if (ec.value() == EBUSY) {
+        // Refused by another owner's TIOCEXCL (below).
+        busy_ = true;
+        error_ = busy_message();
+      } else {
+        error_ = fmt::format("cannot open {}: {}", path_, ec.message());
+      }
+      return false;
+    }
+    if (!take_ownership()) {
+      close();
       return false;
     }
     using sp = asio::serial_port_base;
@@ -78,10 +114,16 @@ class SerialLink final : public Link {
 
   void close() override {
     boost::system::error_code ignored;
-    if (port_.is_open()) port_.close(ignored);
+    if (!port_.is_open()) return;
+    // Out of exclusive mode first: a pty's other end (an emulator) may keep the tty alive, and
+    // the next owner must be able to open it. The flock goes with the descriptor.
+    if (exclusive_) ::ioctl(port_.native_handle(), TIOCNXCL);
+    exclusive_ = false;
+    port_.close(ignored);
   }
 
   bool is_open() const override { return port_.is_open(); }
+  bool busy() const override { return busy_; }
 
   ReadResult read(std::span<char> buffer, std::chrono::milliseconds timeout) override {
     if (!port_.is_open()) return {ReadStatus::kClosed, 0};
@@ -129,13 +171,49 @@ class SerialLink final : public Link {
   bool present() const override { return ::access(path_.c_str(), F_OK) == 0; }
 
  private:
+  // One owner per port, for as long as the link is open. False with error_ (and busy_) set.
+  bool take_ownership() {
+    const int fd = port_.native_handle();
+    // Not inherited by a program the daemon starts (aplay): the lock must end with the link.
+    ::fcntl(fd, F_SETFD, ::fcntl(fd, F_GETFD) | FD_CLOEXEC);
+    // flock(2) binds every process, root included, that asks for it: eyecontactd and the probe
+    // commands all do. Non-blocking: a busy port is an answer, not a wait.
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      if (err == EWOULDBLOCK) {
+        busy_ = true;
+        error_ = busy_message();
+      } else {
+        error_ = fmt::format("cannot lock {}: {}", path_, std::strerror(err));
+      }
+      return false;
+    }
+    // TIOCEXCL on top: further open(2)s of the tty fail with EBUSY even for programs that take no
+    // lock (a terminal program, another driver) — but not for a process with CAP_SYS_ADMIN: it
+    // does not bind root, so flock above is what holds there. Not on a pty slave: its master side
+    // (an emulator) keeps the tty alive, so a flag left by an owner that was killed before it
+    // could clear it would lock everyone else out until the emulator restarts; on a real port
+    // the kernel clears the flag when the last descriptor closes.
+    if (!is_pty_slave(fd) && ::ioctl(fd, TIOCEXCL) == 0) exclusive_ = true;
+    return true;
+  }
+
+  std::string busy_message() const {
+    return fmt::format("{} is busy: held by {} (one owner per port)", path_,
+                       describe_lock_holder(path_));
+  }
+
   std::string path_;
   unsigned baud_;
   asio::io_context io_;
   asio::serial_port port_;
   std::string error_;
+  bool busy_ = false;
+  bool exclusive_ = false;  // TIOCEXCL set on the open port
 };
 
+// An Ethernet sensor is not a file: there is nothing to flock, so a TCP link never reports
+// busy(). Whether a second client is refused is up to the sensor's own TCP server.
 class TcpLink final : public Link {
  public:
   TcpLink(std::string host, unsigned short port)
@@ -220,6 +298,38 @@ class TcpLink final : public Link {
 };
 
 }  // namespace
+
+int lock_holder_pid(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return 0;
+  // /proc/locks: "1: FLOCK  ADVISORY  WRITE 1234 00:19:3 0 EOF" — the PID, then the device of
+  // the file system (major:minor in hex) and the inode. Waiters ("1: -> FLOCK …") hold nothing.
+  std::ifstream in("/proc/locks");
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream f(line);
+    std::string id, kind, mode, access, where;
+    int pid = 0;
+    if (!(f >> id >> kind) || kind == "->") continue;
+    if (!(f >> mode >> access >> pid >> where)) continue;
+    unsigned maj = 0, min = 0;
+    unsigned long long ino = 0;
+    if (std::sscanf(where.c_str(), "%x:%x:%llu", &maj, &min, &ino) != 3) continue;
+    if (maj == gnu_dev_major(st.st_dev) && min == gnu_dev_minor(st.st_dev) && ino == st.st_ino &&
+        pid > 0)
+      return pid;
+  }
+  return 0;
+}
+
+std::string describe_lock_holder(const std::string& path) {
+  const int pid = lock_holder_pid(path);
+  if (pid <= 0) return "another process";
+  std::string comm;
+  std::ifstream in(fmt::format("/proc/{}/comm", pid));
+  std::getline(in, comm);
+  return comm.empty() ? fmt::format("PID {}", pid) : fmt::format("PID {} ({})", pid, comm);
+}
 
 std::unique_ptr<Link> make_serial_link(std::string path, unsigned baud) {
   return std::make_unique<SerialLink>(std::move(path), baud);

@@ -69,6 +69,24 @@ TEST(DeviceHealth, CountsAFailureOnceHoweverOftenTheRetryFails) {
   EXPECT_EQ(h.snapshot().garbage, 3u);
 }
 
+TEST(DeviceHealth, ABusyPortIsCountedOnceMoreDuringAnOutage) {
+  DeviceHealth h;
+  h.up();
+  h.down(DeviceFault::kUnplugged);
+  h.down(DeviceFault::kOpenFailed);
+  h.down(DeviceFault::kBusy);  // the node is back, but another process owns it
+  h.down(DeviceFault::kBusy);  // and still does at the next retry
+  h.down(DeviceFault::kOpenFailed);
+  HealthSnapshot s = h.snapshot();
+  EXPECT_EQ(s.downs, 2u);
+  EXPECT_EQ(s.last, DeviceFault::kBusy);
+  h.up();
+  h.down(DeviceFault::kBusy);
+  h.down(DeviceFault::kBusy);
+  s = h.snapshot();
+  EXPECT_EQ(s.downs, 3u) << "a new outage that starts busy is one failure";
+}
+
 TEST(FaultMonitor, ComingUpHoldsWithoutRecords) {
   Rig r;
   r.run_for(1s);
@@ -119,6 +137,42 @@ TEST(FaultMonitor, AFailureAndItsRecoveryAreTwoRecordsAndAHold) {
   EXPECT_NEAR(h[1]["held_s"].get<double>(), to_seconds(up_at - down_at) + 0.5, 0.04);
   EXPECT_EQ(r.monitor.faults(), 1u) << "the recovery is not a second fault";
   EXPECT_FALSE(r.monitor.ptu_fault_now());
+}
+
+TEST(FaultMonitor, ABusyPortDuringAnOutageIsAFaultOfItsOwnWithItsRecovery) {
+  Rig r;
+  r.laser.up();
+  r.ptu.up();
+  r.run_for(1s);
+  r.ptu.down(DeviceFault::kUnplugged);
+  r.tick();
+  const Nanos down_at = r.now - kTick;
+  r.ptu.down(DeviceFault::kOpenFailed);
+  r.run_for(300ms);
+  r.ptu.down(DeviceFault::kBusy);
+  r.tick();
+  const Nanos busy_at = r.now - kTick;
+  r.ptu.down(DeviceFault::kBusy);
+  r.run_for(1s);
+  EXPECT_TRUE(r.monitor.held());
+  r.ptu.up();
+  r.tick();
+  const Nanos up_at = r.now - kTick;
+  const auto f = r.records("fault");
+  ASSERT_EQ(f.size(), 4u);
+  EXPECT_EQ(f[0]["what"], "unplugged");
+  EXPECT_EQ(f[0]["recovered"], false);
+  EXPECT_EQ(f[1]["what"], "busy");
+  EXPECT_EQ(f[1]["device"], "ptu");
+  EXPECT_EQ(f[1]["recovered"], false);
+  EXPECT_DOUBLE_EQ(f[1]["t"].get<double>(), std::round(to_seconds(busy_at) * 1e6) / 1e6);
+  EXPECT_EQ(f[2]["what"], "unplugged");
+  EXPECT_EQ(f[2]["recovered"], true);
+  EXPECT_NEAR(f[2]["down_s"].get<double>(), to_seconds(up_at - down_at), 1e-3);
+  EXPECT_EQ(f[3]["what"], "busy");
+  EXPECT_EQ(f[3]["recovered"], true);
+  EXPECT_NEAR(f[3]["down_s"].get<double>(), to_seconds(up_at - busy_at), 1e-3);
+  EXPECT_EQ(r.monitor.faults(), 2u);
 }
 
 TEST(FaultMonitor, AFailureBetweenTwoTicksIsStillRecorded) {

@@ -92,6 +92,7 @@ struct PtuDriverStats {
   std::uint64_t implausible_samples = 0;  // feedback faster than the unit can move, dropped
   std::uint64_t link_losses = 0;      // EOF/EIO/write failure or silence
   std::uint64_t connect_attempts = 0; // bring-up attempts (start() and reconnects)
+  std::uint64_t busy = 0;             // opens refused: another process owns the port
   std::uint64_t reconnects = 0;       // successful bring-ups after a link loss
   std::uint64_t commands_sent = 0;    // PtuCommands acknowledged by the unit
   std::uint64_t commands_dropped = 0; // PtuCommands given while disconnected
@@ -107,7 +108,8 @@ class PtuDriver final : public PanTiltUnit {
   PtuDriver& operator=(const PtuDriver&) = delete;
 
   // Opens the link and brings the unit up, retrying for up to options.startup_timeout.
-  // False when the unit never answered properly; poll() keeps trying to reconnect afterwards.
+  // False when the unit never answered properly, or at once when another process owns the port
+  // (Link::busy()); poll() keeps trying to reconnect afterwards.
   bool start();
   bool connected() const { return connected_; }
 
@@ -123,8 +125,9 @@ class PtuDriver final : public PanTiltUnit {
   const PtuDriverStats& stats() const { return stats_; }
   const PtuState& state() const { return state_; }
   const std::string& last_error() const { return last_error_; }
-  // Up while connected; down (unplugged, io_error, open_failed, silent, lost_settings) from a
-  // link loss or a failed bring-up to the next bring-up; garbage = non-reply lines and resyncs.
+  // Up while connected; down (unplugged, io_error, open_failed, busy, silent, lost_settings)
+  // from a link loss or a failed bring-up to the next bring-up; garbage = non-reply lines and
+  // resyncs.
   const DeviceHealth& health() const { return health_; }
 
  private:

@@ -9,7 +9,8 @@
 // "TM2", still streaming → QT and read up to 3 blocks, silence → next bit rate), PP/VV/II, an
 // optional TM0/TM1×n/TM2 clock calibration, then an MD stream. Device trouble is a value: bad
 // sums and garbage are counted and the scan dropped; unplug, EIO, ENOENT and silence lead to a
-// reconnect with exponential backoff (Part C #1, #5, #6, #8, #10). It never throws for the device.
+// reconnect with exponential backoff (Part C #1, #5, #6, #8, #10), and so does a port that another
+// process owns (Link::busy()). It never throws for the device.
 
 #include <array>
 #include <chrono>
@@ -114,6 +115,7 @@ class UrgDriver final : public LaserSource {
     std::uint64_t link_closed = 0;     // EOF/hang-up (unplug)
     std::uint64_t link_errors = 0;     // EIO and other read/write errors
     std::uint64_t open_failures = 0;   // ENOENT and friends
+    std::uint64_t busy = 0;            // opens refused: another process owns the port
     std::uint64_t silences = 0;        // no scan within silence_timeout
     // scans dropped, by the reason decode_scan gave (A7)
     std::uint64_t dropped_bad_sum = 0;
@@ -170,7 +172,7 @@ class UrgDriver final : public LaserSource {
   std::string describe() const { return link_->describe(); }
   // Host time when the current reconnect wait ends (for tests/diagnostics).
   Nanos next_attempt() const { return next_attempt_; }
-  // Up from the first scan of a connection; down (unplugged, io_error, open_failed, silent,
+  // Up from the first scan of a connection; down (unplugged, io_error, open_failed, busy, silent,
   // hardware_error) until the next; garbage = scans and lines dropped while streaming.
   const DeviceHealth& health() const { return health_; }
 

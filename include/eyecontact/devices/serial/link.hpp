@@ -29,7 +29,9 @@ struct ReadResult {
 class Link {
  public:
   virtual ~Link() = default;
-  // Opens (or reopens) the link. False with error() set when the device is not there.
+  // Opens (or reopens) the link. False with error() set when the device is not there, or when
+  // another process owns it (busy()). A serial link owns its port while it is open: one owner
+  // per port, so that two programs never split one device's replies between them.
   virtual bool open() = 0;
   virtual void close() = 0;
   virtual bool is_open() const = 0;
@@ -48,11 +50,26 @@ class Link {
   // the node): tells a pulled cable from an I/O error after a failed read. Links without a
   // node (TCP, in-process) are always present.
   virtual bool present() const { return true; }
+  // Whether the last open() failed because another process owns the port (holds its lock);
+  // error() then names the port and, where it can be found, the owner's PID. Links that are not
+  // files (TCP, in-process) are never busy.
+  virtual bool busy() const { return false; }
 };
 
 // A serial port (termios device or pty slave) driven through Boost.Asio: 8N1, raw, no flow
 // control. Asio stays inside src/devices/serial/ (its headers are slow to compile).
+// Ownership: open() takes an exclusive, non-blocking flock(2) on the port and keeps it until
+// close(), so a second eyecontactd or `eyecontact probe` on the same port is refused (busy())
+// instead of stealing replies; flock binds root too. Real serial ports are also put in
+// exclusive mode (TIOCEXCL), which refuses even a plain open(2) by a program that takes no lock —
+// except for a process with CAP_SYS_ADMIN (root), which TIOCEXCL does not bind.
 std::unique_ptr<Link> make_serial_link(std::string path, unsigned baud);
+// The PID of the process holding a flock(2) on the file at `path` (following symlinks), from
+// /proc/locks; 0 when there is none or it cannot be found (another PID namespace, no /proc).
+// Best effort, for messages: a lock can change hands while this reads.
+int lock_holder_pid(const std::string& path);
+// "PID 1234 (eyecontactd)", or "another process" when the PID cannot be found.
+std::string describe_lock_holder(const std::string& path);
 // A TCP connection to host:port (SCIP over Ethernet).
 std::unique_ptr<Link> make_tcp_link(std::string host, unsigned short port);
 

@@ -1,13 +1,19 @@
-// The transports over real pseudo-terminals and loopback TCP: bytes both ways, timeouts, and
-// what a driver sees when the device is unplugged and plugged back.
+// The transports over real pseudo-terminals and loopback TCP: bytes both ways, timeouts, what a
+// driver sees when the device is unplugged and plugged back, and one owner per port and per
+// emulator link.
 
 #include <gtest/gtest.h>
 
+#include <sys/file.h>
 #include <sys/socket.h>
 #include <netinet/in.h>
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <sys/wait.h>
+
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -102,6 +108,108 @@ TEST(PtyDevice, RefusesToReplaceARegularFile) {
   { std::FILE* f = std::fopen(path.c_str(), "w"); std::fclose(f); }
   EXPECT_THROW(PtyDevice dev(path), std::runtime_error);
   EXPECT_TRUE(std::filesystem::is_regular_file(path));
+}
+
+TEST(SerialLink, ASecondOpenOfTheSamePortIsBusyAndNamesTheHolder) {
+  test_support::TempDir dir;
+  const std::string path = dir.path() + "/laser";
+  PtyDevice dev(path);
+  auto first = make_serial_link(path, 19200);
+  auto second = make_serial_link(path, 19200);
+  ASSERT_TRUE(first->open()) << first->error();
+  EXPECT_FALSE(first->busy());
+  EXPECT_EQ(lock_holder_pid(path), ::getpid());
+  EXPECT_FALSE(second->open());
+  EXPECT_TRUE(second->busy());
+  EXPECT_FALSE(second->is_open());
+  const std::string& why = second->error();
+  EXPECT_NE(why.find(path), std::string::npos) << why;
+  EXPECT_NE(why.find("busy"), std::string::npos) << why;
+  EXPECT_NE(why.find("PID " + std::to_string(::getpid())), std::string::npos) << why;
+  // The owner's line is untouched by the refused open.
+  ASSERT_TRUE(first->write("VV\n", 1s));
+  EXPECT_EQ(read_device(dev, 3), "VV\n");
+  // Reopening (a driver's reconnect) keeps it ours; once the owner lets go, the port is free.
+  ASSERT_TRUE(first->open()) << first->error();
+  EXPECT_FALSE(second->open());
+  first->close();
+  EXPECT_EQ(lock_holder_pid(path), 0);
+  ASSERT_TRUE(second->open()) << second->error();
+  EXPECT_FALSE(second->busy());
+  EXPECT_TRUE(second->error().empty());
+}
+
+TEST(SerialLink, ALockTakenByAnotherProgramMakesThePortBusy) {
+  // Any flock(2) holder counts, not only another SerialLink: here a child process holds it.
+  test_support::TempDir dir;
+  const std::string path = dir.path() + "/ptu";
+  PtyDevice dev(path);
+  int ready[2];
+  int release[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  ASSERT_EQ(::pipe(release), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY);
+    const bool locked = fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+    (void)!::write(ready[1], locked ? "y" : "n", 1);
+    char c;
+    (void)!::read(release[0], &c, 1);
+    ::_exit(0);
+  }
+  char c = 0;
+  ASSERT_EQ(::read(ready[0], &c, 1), 1);
+  ASSERT_EQ(c, 'y');
+  auto link = make_serial_link(path, 9600);
+  EXPECT_FALSE(link->open());
+  EXPECT_TRUE(link->busy());
+  EXPECT_EQ(lock_holder_pid(path), child);
+  EXPECT_NE(link->error().find("PID " + std::to_string(child)), std::string::npos)
+      << link->error();
+  ASSERT_EQ(::write(release[1], "x", 1), 1);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(link->open()) << link->error();
+  for (int fd : {ready[0], ready[1], release[0], release[1]}) ::close(fd);
+}
+
+TEST(PtyDevice, ALiveDeviceOwnsItsLinkAndASecondIsRefused) {
+  test_support::TempDir dir;
+  const std::string path = dir.path() + "/laser";
+  PtyDevice first(path);
+  const std::string slave = first.slave_path();
+  EXPECT_TRUE(std::filesystem::exists(first.lock_path()));
+  try {
+    PtyDevice second(path);
+    ADD_FAILURE() << "a second device took over a live device's link";
+  } catch (const std::runtime_error& e) {
+    const std::string why = e.what();
+    EXPECT_NE(why.find(path), std::string::npos) << why;
+    EXPECT_NE(why.find("PID " + std::to_string(::getpid())), std::string::npos) << why;
+  }
+  // The refused one changed nothing: the link still leads to the first device.
+  EXPECT_EQ(std::filesystem::read_symlink(path).string(), slave);
+  // Unplugged, it still owns the path (it comes back there).
+  first.unplug();
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_THROW(PtyDevice again(path), std::runtime_error);
+}
+
+TEST(PtyDevice, AStaleLinkAndLockFileAreTakenOverAndRemovedOnDestruction) {
+  test_support::TempDir dir;
+  const std::string path = dir.path() + "/ptu";
+  // What a crashed emulator leaves: a link to a pty that is gone, and a lock file nobody holds.
+  std::filesystem::create_symlink("/dev/pts/eyecontact-gone", path);
+  { std::ofstream(path + ".lock") << "999999\n"; }
+  {
+    PtyDevice dev(path);
+    EXPECT_EQ(std::filesystem::read_symlink(path).string(), dev.slave_path());
+    auto link = make_serial_link(path, 9600);
+    ASSERT_TRUE(link->open()) << link->error();
+  }
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(path)));
+  EXPECT_FALSE(std::filesystem::exists(path + ".lock"));
 }
 
 TEST(SerialLink, MissingDeviceIsAnErrorValue) {
