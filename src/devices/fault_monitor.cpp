@@ -62,13 +62,16 @@ void FaultMonitor::tick(Nanos t, const std::array<HealthSnapshot, kWatchedDevice
         d.busy = false;
         d.faulted = true;
         fault_record(t, which, d.what, false, nullptr, 0);
-      } else if (s.last == DeviceFault::kBusy && d.what != DeviceFault::kBusy && !d.busy) {
-        // Down already (unplugged, silent …) and now another process owns the port: a fault of
-        // its own, with its own recovery record below.
-        d.busy = true;
-        d.busy_since = t;
-        fault_record(t, which, DeviceFault::kBusy, false, nullptr, 0);
       }
+    }
+    // Down for another reason (unplugged, silent …), and a reopen found the port owned by
+    // another process: a fault of its own, with its own recovery record below.
+    if (s.busy > d.prev.busy && d.state == State::kDown && d.what != DeviceFault::kBusy &&
+        !d.busy) {
+      fault_now = true;
+      d.busy = true;
+      d.busy_since = t;
+      fault_record(t, which, DeviceFault::kBusy, false, nullptr, 0);
     }
     // Back: a scan, a reply, a frame since the failure.
     if (s.up) {

@@ -42,6 +42,17 @@ if(EYECONTACT_SANITIZE)
 endif()
 add_dependencies(test_faults eyecontactd)
 
+# One owner per serial port (issue 16): daemons, probes and emulators as processes on real ptys.
+eyecontact_test(test_ports
+  SOURCES test_ports.cpp
+  DEPENDS nlohmann_json::nlohmann_json
+  LABELS threaded integration
+  TIMEOUT 300
+  COST 20)
+target_compile_definitions(test_ports PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>"
+                                      EYECONTACT_PATH="$<TARGET_FILE:eyecontact>")
+add_dependencies(test_ports eyecontactd eyecontact)
+
 # Soak (issue 9): 2 minutes of real-time simulation with faults, watched from outside; bounds on
 # memory growth, overruns, the longest period and lost records (tools/soak). Not under the
 # sanitizers: their memory and speed are not the daemon's.

@@ -6,9 +6,10 @@
 //
 // Counting: `downs` counts failures — a working device that stops, or a device that fails before
 // it ever worked (absent at start-up). Retries while it stays down are not counted again, so a
-// pulled cable is one fault however many reopen attempts the backoff makes. One exception: a
-// reopen that finds the port owned by another process (kBusy) is news while the device is down
-// for another reason — someone else has taken the robot's device — so it counts once more.
+// pulled cable is one fault however many reopen attempts the backoff makes. `busy` counts the
+// outages in which a reopen found the port owned by another process (kBusy), once each: that is
+// news even while the device is down for another reason — someone else has taken the robot's
+// device — and the loop records it as a fault of its own.
 
 #include <atomic>
 #include <cstdint>
@@ -34,6 +35,7 @@ struct HealthSnapshot {
   DeviceFault last = DeviceFault::kNone;  // why it went down the last time
   std::uint64_t downs = 0;    // failures so far
   std::uint64_t garbage = 0;  // garbage items so far (lines, dropped scans, resyncs)
+  std::uint64_t busy = 0;     // outages in which the port was found owned by another process
 };
 
 class DeviceHealth {
@@ -46,10 +48,12 @@ class DeviceHealth {
   }
   // Driver thread. The device stopped working (or failed before it worked), for `why`.
   void down(DeviceFault why) {
-    // Already counted: a retry that failed again — unless it is the first busy of this outage.
-    if (failing_ && (why != DeviceFault::kBusy || busy_counted_)) return;
+    if (why == DeviceFault::kBusy && !busy_counted_) {
+      busy_counted_ = true;
+      busy_.fetch_add(1, std::memory_order_release);
+    }
+    if (failing_) return;  // already counted: a retry that failed again
     failing_ = true;
-    busy_counted_ = why == DeviceFault::kBusy;
     last_.store(static_cast<std::uint8_t>(why), std::memory_order_relaxed);
     up_.store(false, std::memory_order_relaxed);
     downs_.fetch_add(1, std::memory_order_release);
@@ -62,6 +66,7 @@ class DeviceHealth {
     HealthSnapshot s;
     s.downs = downs_.load(std::memory_order_acquire);
     s.garbage = garbage_.load(std::memory_order_acquire);
+    s.busy = busy_.load(std::memory_order_acquire);
     s.up = up_.load(std::memory_order_acquire);
     s.last = static_cast<DeviceFault>(last_.load(std::memory_order_relaxed));
     return s;
@@ -72,6 +77,7 @@ class DeviceHealth {
   std::atomic<std::uint8_t> last_{0};
   std::atomic<std::uint64_t> downs_{0};
   std::atomic<std::uint64_t> garbage_{0};
+  std::atomic<std::uint64_t> busy_{0};
   bool failing_ = false;       // driver thread only
   bool busy_counted_ = false;  // driver thread only: this outage's kBusy is counted
 };

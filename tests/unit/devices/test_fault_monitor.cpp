@@ -78,13 +78,16 @@ TEST(DeviceHealth, ABusyPortIsCountedOnceMoreDuringAnOutage) {
   h.down(DeviceFault::kBusy);  // and still does at the next retry
   h.down(DeviceFault::kOpenFailed);
   HealthSnapshot s = h.snapshot();
-  EXPECT_EQ(s.downs, 2u);
-  EXPECT_EQ(s.last, DeviceFault::kBusy);
+  EXPECT_EQ(s.downs, 1u) << "one outage";
+  EXPECT_EQ(s.last, DeviceFault::kUnplugged);
+  EXPECT_EQ(s.busy, 1u) << "in which the port was found busy, once";
   h.up();
   h.down(DeviceFault::kBusy);
   h.down(DeviceFault::kBusy);
   s = h.snapshot();
-  EXPECT_EQ(s.downs, 3u) << "a new outage that starts busy is one failure";
+  EXPECT_EQ(s.downs, 2u) << "a new outage that starts busy is one failure";
+  EXPECT_EQ(s.last, DeviceFault::kBusy);
+  EXPECT_EQ(s.busy, 2u);
 }
 
 TEST(FaultMonitor, ComingUpHoldsWithoutRecords) {
@@ -173,6 +176,35 @@ TEST(FaultMonitor, ABusyPortDuringAnOutageIsAFaultOfItsOwnWithItsRecovery) {
   EXPECT_EQ(f[3]["recovered"], true);
   EXPECT_NEAR(f[3]["down_s"].get<double>(), to_seconds(up_at - busy_at), 1e-3);
   EXPECT_EQ(r.monitor.faults(), 2u);
+}
+
+TEST(FaultMonitor, AnOutageThatTurnsBusyBetweenTwoTicksIsBothFaults) {
+  Rig r;
+  r.laser.up();
+  r.ptu.up();
+  r.tick();
+  r.laser.down(DeviceFault::kIoError);
+  r.laser.down(DeviceFault::kBusy);  // the reopen, before the loop looked
+  r.tick();
+  auto f = r.records("fault");
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[0]["what"], "io_error");
+  EXPECT_EQ(f[1]["what"], "busy");
+  // An outage that begins busy is one fault, not two.
+  r.laser.up();
+  r.tick();
+  r.sink.lines.clear();
+  r.laser.down(DeviceFault::kBusy);
+  r.tick();
+  f = r.records("fault");
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0]["what"], "busy");
+  r.laser.up();
+  r.tick();
+  f = r.records("fault");
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[1]["what"], "busy");
+  EXPECT_EQ(f[1]["recovered"], true);
 }
 
 TEST(FaultMonitor, AFailureBetweenTwoTicksIsStillRecorded) {
