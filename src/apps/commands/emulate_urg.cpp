@@ -1,7 +1,8 @@
 // `eyecontact emulate urg --link PATH …`: a Hokuyo URG-04LX on a pseudo-terminal (docs/protocols.md
 // A10), for running the daemon, `probe laser` or a test without the robot. It sees a rectangular
 // room and the ellipses given on the command line or in a scene file, and injects the faults the
-// field reports (Part C): SCIP 1.1 boot, bad sums, dropped bytes, garbage, silence, unplug.
+// field reports (Part C): SCIP 1.1 boot, bad sums, dropped bytes, garbage, silence, unplug, the
+// VV reply with an extra line.
 
 #include <signal.h>
 
@@ -26,6 +27,7 @@ struct EmulateUrgOptions {
   std::vector<std::string> ellipses;
   bool boot_scip1 = false, boot_scip2 = false;
   int bad_sum_every = 0;
+  bool vv_extra_line = false;
   double bad_sum_prob = 0.0, drop_byte_prob = 0.0, garbage_prob = 0.0;
   double silence_after = -1.0, silence_for = 0.0;
   double unplug_after = -1.0, replug_after = -1.0;
@@ -67,7 +69,8 @@ int run_emulate_urg(const EmulateUrgOptions& o) {
   cfg.model.boot_in_scip2 = o.boot_scip2;  // the URG-04LX boots in SCIP 1.1 (A5)
   cfg.model.seed = o.seed;
   cfg.model.boot_timer_ms = o.boot_timer_ms;
-  cfg.faults.bad_data_sum_every_nth = o.bad_sum_every;
+  cfg.faults.bad_scan_sum_every_nth = o.bad_sum_every;
+  cfg.faults.vv_extra_line = o.vv_extra_line;
   cfg.faults.bad_data_sum_probability = o.bad_sum_prob;
   cfg.faults.drop_byte_probability = o.drop_byte_prob;
   cfg.faults.garbage_probability = o.garbage_prob;
@@ -112,7 +115,8 @@ int run_emulate_urg(const EmulateUrgOptions& o) {
 EYECONTACT_COMMAND(add_emulate_urg) {
   auto* cmd =
       eyecontact::apps::group(root, "emulate", "run a device emulator on a pseudo-terminal")
-          ->add_subcommand("urg", "a Hokuyo URG-04LX (SCIP 2.0) on a pty symlinked at --link");
+          ->add_subcommand("urg", "a Hokuyo URG-04LX on a pty symlinked at --link; boots in SCIP "
+                                  "1.1 as the real unit does (a host sends SCIP2.0 to switch)");
   static EmulateUrgOptions o;
   cmd->add_option("--link", o.link, "path of the symlink to the pty (e.g. /tmp/laser)")
       ->required();
@@ -125,14 +129,18 @@ EYECONTACT_COMMAND(add_emulate_urg) {
                            "boot in SCIP 1.1 (default, as the URG-04LX does)");
   auto* s2 = cmd->add_flag("--boot-scip2", o.boot_scip2, "boot in SCIP 2.0");
   s1->excludes(s2);
-  cmd->add_option("--bad-sum-every", o.bad_sum_every, "wrong sum on every Nth data line")
+  cmd->add_option("--bad-sum-every", o.bad_sum_every,
+                  "wrong sum on every Nth scan reply (GD/GS and MD/MS counted together)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--bad-sum-prob", o.bad_sum_prob, "wrong sum per data line, probability")
+  cmd->add_option("--bad-sum-prob", o.bad_sum_prob,
+                  "wrong sum per data line of a scan reply, probability")
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--drop-byte-prob", o.drop_byte_prob, "drop each output byte, probability")
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--garbage-prob", o.garbage_prob, "a noise line before a reply, probability")
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_flag("--vv-extra-line", o.vv_extra_line,
+                "firmware quirk: one line too many in the VV reply (after SERI)");
   cmd->add_option("--silence-after", o.silence_after, "go silent after S seconds")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--silence-for", o.silence_for, "stay silent for S seconds")

@@ -133,24 +133,7 @@ void UrgModel::emit_scan_block(Nanos scan_start) {
     append_scan_reply(scratch_, echo, kStatusScanData, timer_ms(scan_start),
                       std::span<const std::uint16_t>(values_.data(), n),
                       range_width(stream_request_.command));
-    // Lines 0..2 are echo, status, timestamp; range lines follow until the empty line.
-    std::size_t pos = 0;
-    for (int skip = 0; skip < 3; ++skip) pos = scratch_.find('\n', pos) + 1;
-    const std::size_t data_begin = pos;
-    while (pos < scratch_.size() && scratch_[pos] != '\n') {
-      const std::size_t eol = scratch_.find('\n', pos);
-      ++data_lines_seen_;
-      const bool nth =
-          faults_.bad_data_sum_every_nth > 0 &&
-          data_lines_seen_ % static_cast<std::uint64_t>(faults_.bad_data_sum_every_nth) == 0;
-      if (nth || chance(faults_.bad_data_sum_probability)) {
-        char& s = scratch_[eol - 1];
-        s = static_cast<char>(((s - 0x30 + 1) & 0x3F) + 0x30);  // any other valid sum char
-        ++stats_.bad_sums_injected;
-      }
-      pos = eol + 1;
-    }
-    const std::size_t data_end = pos;  // the final empty line starts here
+    const auto [data_begin, data_end] = apply_sum_faults();  // data_end: the final empty line
     if (data_end > data_begin + 2 && chance(faults_.truncate_probability)) {
       // Lost tail: cut anywhere inside the range lines (at least the last sum goes), then the
       // block ends (LF LF).
@@ -171,7 +154,36 @@ void UrgModel::emit_scan_block(Nanos scan_start) {
   }
 }
 
+std::pair<std::size_t, std::size_t> UrgModel::apply_sum_faults() {
+  ++scan_replies_;
+  ++stats_.scan_replies;
+  bool nth = faults_.bad_scan_sum_every_nth > 0 &&
+             scan_replies_ % static_cast<std::uint64_t>(faults_.bad_scan_sum_every_nth) == 0;
+  // Lines 0..2 are echo, status, timestamp; range lines follow until the empty line.
+  std::size_t pos = 0;
+  for (int skip = 0; skip < 3; ++skip) pos = scratch_.find('\n', pos) + 1;
+  const std::size_t data_begin = pos;
+  while (pos < scratch_.size() && scratch_[pos] != '\n') {
+    const std::size_t eol = scratch_.find('\n', pos);
+    if (nth || chance(faults_.bad_data_sum_probability)) {
+      char& s = scratch_[eol - 1];
+      s = static_cast<char>(((s - 0x30 + 1) & 0x3F) + 0x30);  // any other valid sum char
+      ++stats_.bad_sums_injected;
+    }
+    nth = false;  // the first data line carries the every-Nth fault
+    pos = eol + 1;
+  }
+  return {data_begin, pos};
+}
+
 void UrgModel::handle_line(std::string_view line, Nanos now) {
+  // NUL bytes before a command: urg_node sends one ahead of `SCIP2.0`. The SCIP 2.0 specification
+  // says nothing about NUL; that urg_node brings real URG-04LX units up this way is why a unit
+  // is believed to skip it. Model choice (not documented behaviour): leading NULs are dropped
+  // before the line is read — not echoed, not part of the command — and a line of NULs only is
+  // no request.
+  while (!line.empty() && line.front() == '\0') line.remove_prefix(1);
+  if (line.empty()) return;
   ++stats_.requests;
   scratch_.clear();
   if (!scip2_) {
@@ -229,6 +241,7 @@ void UrgModel::handle_scip2(std::string_view line, const ParsedRequest& p, Nanos
       const std::size_t n = cluster_ranges(ranges_by_step_, r.scan, kUrg04lxDminMm, values_);
       append_scan_reply(scratch_, line, kStatusOk, timer_ms(scan_start),
                         std::span<const std::uint16_t>(values_.data(), n), range_width(r.command));
+      (void)apply_sum_faults();  // a single scan counts for --bad-sum-every like a streamed one
       emit(scratch_);
       return;
     }
@@ -318,6 +331,13 @@ void UrgModel::handle_scip2(std::string_view line, const ParsedRequest& p, Nanos
           char& s = scratch_[eol - 1];
           s = static_cast<char>(((s - 0x30 + 1) & 0x3F) + 0x30);
         }
+      }
+      if (faults_.vv_extra_line) {
+        // One line more than the five fields, after SERI (model choice of bytes: UrgFaults).
+        const std::size_t seri = scratch_.find("SERI:");
+        const std::size_t eol = seri == std::string::npos ? seri : scratch_.find('\n', seri);
+        if (eol != std::string::npos)
+          scratch_.insert(eol + 1, std::string(kVvExtraLine) + "\n");
       }
       emit(scratch_);
       return;

@@ -53,16 +53,26 @@ class FunctionRange final : public RangeSource {
 
 // Fault injection (A10). Probabilities are per opportunity; 0 disables a knob.
 struct UrgFaults {
-  double bad_data_sum_probability = 0.0;  // per data line of a scan block
-  int bad_data_sum_every_nth = 0;         // every Nth data line of scan blocks (0 = off)
+  double bad_data_sum_probability = 0.0;  // per data line of a scan reply (GD/GS/MD/MS)
+  // Every Nth scan reply — GD/GS and MD/MS blocks alike, counted together — gets a wrong sum on
+  // its first data line (0 = off).
+  int bad_scan_sum_every_nth = 0;
   double drop_byte_probability = 0.0;     // per output byte
   double garbage_probability = 0.0;       // per reply: a line of printable noise before it
   int garbage_max_chars = 40;             // noise line length 1..max (> 128 makes overlong lines)
   double truncate_probability = 0.0;      // per scan block: data cut short, then LF LF
   bool wrong_serial_sum = false;          // VV SERI line with a wrong sum (urg_c PR #4, Part C)
+  // A firmware quirk reported against urg_c: the VV reply carries one line more than its five
+  // fields. Which bytes that line holds is not on record (docs/protocols.md Part C); the model's
+  // choice is kVvExtraLine after the SERI line — no `LABEL:value;` field, no valid sum — so a
+  // host that counts VV's lines, or insists on their sums, trips over it.
+  bool vv_extra_line = false;
   int hardware_error_status = 0;          // 50..97: scans/BM/GD answer with it (0 = healthy)
   bool silent = false;                    // stop answering: input ignored, nothing output
 };
+
+// The line the vv_extra_line quirk adds (model choice: see UrgFaults).
+inline constexpr std::string_view kVvExtraLine = "EXTRA";
 
 struct UrgModelConfig {
   bool boot_in_scip2 = false;  // the URG-04LX boots in SCIP 1.1 unless reconfigured (A5)
@@ -77,6 +87,7 @@ class UrgModel {
   struct Stats {
     std::uint64_t requests = 0;        // non-empty request lines
     std::uint64_t scan_blocks = 0;     // MD/MS blocks emitted (incl. faulty ones)
+    std::uint64_t scan_replies = 0;    // replies with ranges: GD/GS and MD/MS blocks
     std::uint64_t overlong_requests = 0;
     // injected faults, for tests to compare with what the host detected
     std::uint64_t bad_sums_injected = 0;
@@ -116,6 +127,9 @@ class UrgModel {
   void handle_scip2(std::string_view line, const ParsedRequest& p, Nanos now);
   void handle_scan_request(std::string_view line, const Request& r, Nanos now);
   void emit_scan_block(Nanos scan_start);
+  // The bad-sum faults on the scan reply in scratch_ (echo, status, timestamp, data lines, empty
+  // line); returns where its data lines begin and end.
+  std::pair<std::size_t, std::size_t> apply_sum_faults();
   void stop_streaming();
   Nanos revolution_start_at_or_after(Nanos t) const;
   // Appends one reply to the output, applying garbage / dropped-byte / silence faults.
@@ -146,7 +160,7 @@ class UrgModel {
   bool unlimited_ = false;
   Nanos next_scan_start_{0};
 
-  std::uint64_t data_lines_seen_ = 0;  // for bad_data_sum_every_nth
+  std::uint64_t scan_replies_ = 0;  // GD/GS and MD/MS replies with ranges, for the every-Nth sum
   std::vector<std::uint16_t> ranges_by_step_;
   std::vector<std::uint16_t> values_;
   std::string scratch_;

@@ -86,7 +86,7 @@ TEST(UrgCli, ProbeSurvivesAFaultyEmulator) {
   eyecontact::test_support::TempDir dir;
   const std::string link = dir.path() + "/laser";
   Process emu(kEyecontact, {"emulate", "urg", "--link", link, "--boot-scip2", "--bad-sum-every",
-                            "64", "--garbage-prob", "0.2", "--seed", "3"});
+                            "2", "--garbage-prob", "0.2", "--seed", "3"});
   ASSERT_TRUE(wait_for_symlink(link, 60s));
   const std::string out = dir.path() + "/probe.json";
   Process probe("/bin/sh",
@@ -96,6 +96,47 @@ TEST(UrgCli, ProbeSurvivesAFaultyEmulator) {
   ASSERT_NO_THROW(j = nlohmann::json::parse(slurp(out))) << slurp(out);
   EXPECT_EQ(j["scans"].size(), 4u);
   EXPECT_GT(j["errors"]["dropped_bad_sum"].get<int>(), 0);
+  emu.signal(SIGTERM);
+  EXPECT_EQ(emu.wait_exit(5s), 0);
+}
+
+TEST(UrgCli, HelpSaysTheEmulatorBootsInScip11) {
+  Process help(kEyecontact, {"emulate", "urg", "--help"});
+  ASSERT_EQ(help.wait_exit(10s), 0);
+  EXPECT_NE(help.out().find("boots in SCIP 1.1"), std::string::npos) << help.out();
+  EXPECT_EQ(help.out().find("(SCIP 2.0)"), std::string::npos) << help.out();
+  EXPECT_NE(help.out().find("--boot-scip2"), std::string::npos);
+  EXPECT_NE(help.out().find("every Nth scan reply"), std::string::npos) << help.out();
+  EXPECT_NE(help.out().find("--vv-extra-line"), std::string::npos) << help.out();
+  // And it does boot in SCIP 1.1: the probe has to switch it.
+  eyecontact::test_support::TempDir dir;
+  const std::string link = dir.path() + "/laser";
+  Process emu(kEyecontact, {"emulate", "urg", "--link", link});
+  ASSERT_TRUE(wait_for_symlink(link, 60s));
+  const std::string out = dir.path() + "/probe.json";
+  Process probe("/bin/sh", to_file(out, {"probe", "laser", "--port", link, "--scans", "0",
+                                         "--json"}));
+  ASSERT_EQ(probe.wait_exit(15s), 0) << probe.err();
+  EXPECT_EQ(nlohmann::json::parse(slurp(out))["scip11_switched"], true);
+  emu.signal(SIGTERM);
+  EXPECT_EQ(emu.wait_exit(5s), 0);
+}
+
+TEST(UrgCli, TheProbeSurvivesTheVvExtraLineQuirk) {
+  eyecontact::test_support::TempDir dir;
+  const std::string link = dir.path() + "/laser";
+  Process emu(kEyecontact, {"emulate", "urg", "--link", link, "--vv-extra-line"});
+  ASSERT_TRUE(wait_for_symlink(link, 60s));
+  const std::string out = dir.path() + "/probe.json";
+  Process probe("/bin/sh",
+                to_file(out, {"probe", "laser", "--port", link, "--scans", "3", "--json"}));
+  ASSERT_EQ(probe.wait_exit(15s), 0) << probe.err();
+  nlohmann::json j;
+  ASSERT_NO_THROW(j = nlohmann::json::parse(slurp(out))) << slurp(out);
+  EXPECT_EQ(j["scans"].size(), 3u);
+  EXPECT_EQ(j["serial"], "H0614967");
+  EXPECT_GE(j["errors"]["sum_warnings"].get<int>(), 1);
+  EXPECT_EQ(j["errors"]["connect_failures"], 0);
   emu.signal(SIGTERM);
   EXPECT_EQ(emu.wait_exit(5s), 0);
 }

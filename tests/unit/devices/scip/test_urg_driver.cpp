@@ -221,7 +221,7 @@ TEST_F(UrgDriverPty, StopsASensorThatIsStillStreaming) {
 TEST_F(UrgDriverPty, BadSumsAreCountedAndTheScanDropped) {
   UrgEmulatorConfig cfg;
   cfg.model.boot_in_scip2 = true;
-  cfg.faults.bad_data_sum_every_nth = 64;  // 32 data lines per block: every other block (A7)
+  cfg.faults.bad_scan_sum_every_nth = 2;  // every other block
   start_emulator(cfg);
   auto d = make_driver();
   EXPECT_EQ(read_scans(*d, 5, 2s), 5) << d->last_error();
@@ -232,6 +232,25 @@ TEST_F(UrgDriverPty, BadSumsAreCountedAndTheScanDropped) {
   EXPECT_LE(s.dropped_bad_sum, e.model.bad_sums_injected);
   EXPECT_EQ(s.connects, 1u);  // the stream survives
   EXPECT_EQ(s.reconnects, 0u);
+}
+
+TEST_F(UrgDriverPty, SurvivesAVvReplyWithAnExtraLine) {
+  // The firmware quirk (UrgFaults::vv_extra_line), from the SCIP 1.1 boot as on a real unit.
+  UrgEmulatorConfig cfg;
+  cfg.faults.vv_extra_line = true;
+  start_emulator(cfg);
+  auto d = make_driver();
+  EXPECT_EQ(read_scans(*d, 5, 3s), 5) << d->last_error();
+  const auto s = d->stats();
+  EXPECT_EQ(s.connects, 1u);
+  EXPECT_EQ(s.connect_failures, 0u);
+  EXPECT_EQ(s.reconnects, 0u);
+  EXPECT_GE(s.sum_warnings, 1u) << "the extra line is counted";
+  ASSERT_TRUE(d->version());
+  EXPECT_EQ(d->version()->serial, "H0614967");
+  // The replies after VV (II, TM, MD) were read as their own: nothing dropped as unexpected.
+  EXPECT_EQ(s.unexpected_replies, 0u);
+  EXPECT_EQ(s.garbage_lines, 0u);
 }
 
 TEST_F(UrgDriverPty, GarbageLinesAreSkipped) {

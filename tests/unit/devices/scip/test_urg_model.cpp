@@ -261,15 +261,61 @@ TEST(UrgModel, IdentityReplies) {
 
 // ----- fault knobs: each must be visible to the host ------------------------------------------
 
-TEST(UrgModelFaults, EveryNthBadDataSum) {
+TEST(UrgModelFaults, EveryNthStreamedScanGetsABadSum) {
   Host h;
-  h.model.faults().bad_data_sum_every_nth = 40;
+  h.model.faults().bad_scan_sum_every_nth = 5;
   h.send("MD0044072501000\n", ms(0));
-  h.at(ms(2'000));  // 20 scans × 32 data lines
-  EXPECT_EQ(h.model.stats().bad_sums_injected, 16u);
-  EXPECT_EQ(h.parser.stats().bad_sum, 16u);
-  EXPECT_EQ(h.failed_scans(), 16u);
-  EXPECT_EQ(h.scans.size(), 4u);
+  h.at(ms(2'000));  // 20 scans: the 5th, 10th, 15th and 20th are corrupted, one line each
+  EXPECT_EQ(h.model.stats().scan_replies, 20u);
+  EXPECT_EQ(h.model.stats().bad_sums_injected, 4u);
+  EXPECT_EQ(h.parser.stats().bad_sum, 4u);
+  EXPECT_EQ(h.failed_scans(), 4u);
+  EXPECT_EQ(h.scans.size(), 16u);
+}
+
+TEST(UrgModelFaults, EveryNthCountsSingleAndStreamedScansTogether) {
+  Host h;
+  h.model.faults().bad_scan_sum_every_nth = 2;
+  h.send("BM\n", ms(0));
+  // Three single scans (GD, GS, GD): the 2nd is corrupted.
+  h.send("GD0044072501\n", ms(250));
+  h.send("GS0044072501\n", ms(350));
+  h.send("GD0044072501\n", ms(450));
+  ASSERT_EQ(h.scan_errors.size(), 3u);
+  EXPECT_EQ(h.scan_errors[0], DecodeError::kNone);
+  EXPECT_EQ(h.scan_errors[1], DecodeError::kNotIntact);
+  EXPECT_EQ(h.scan_errors[2], DecodeError::kNone);
+  // Then four streamed ones: the count goes on (4th and 6th replies), it does not restart.
+  h.send("MD0044072501004\n", ms(500));
+  h.at(ms(1'100));
+  ASSERT_EQ(h.scan_errors.size(), 7u);
+  EXPECT_EQ(h.scan_errors[3], DecodeError::kNotIntact);
+  EXPECT_EQ(h.scan_errors[4], DecodeError::kNone);
+  EXPECT_EQ(h.scan_errors[5], DecodeError::kNotIntact);
+  EXPECT_EQ(h.scan_errors[6], DecodeError::kNone);
+  EXPECT_EQ(h.model.stats().scan_replies, 7u);
+  EXPECT_EQ(h.model.stats().scan_blocks, 4u);
+  EXPECT_EQ(h.model.stats().bad_sums_injected, 3u);
+  EXPECT_EQ(h.parser.stats().bad_sum, 3u);
+}
+
+TEST(UrgModel, NulBytesBeforeACommandAreSkipped) {
+  // urg_node's switch to SCIP 2.0: a NUL, then the command (model choice: UrgModel).
+  Host h(UrgModelConfig{});
+  using namespace std::string_literals;
+  EXPECT_EQ(h.send("\0SCIP2.0\n"s, ms(0)), "SCIP2.0\n0\n\n");
+  EXPECT_TRUE(h.model.scip2());
+  EXPECT_EQ(h.send("\0\0VV\n"s, ms(1)).substr(0, 7), "VV\n00P\n");
+  ASSERT_TRUE(h.vv);
+  // A line of NULs only is no request: no reply, not counted.
+  const auto requests = h.model.stats().requests;
+  EXPECT_EQ(h.send("\0\0\n"s, ms(2)), "");
+  EXPECT_EQ(h.model.stats().requests, requests);
+  EXPECT_EQ(h.parser.stats().errors(), 0u);
+  // Only leading ones: a NUL inside a command is still part of it (echoed, refused as such).
+  const std::string inner = h.send("Q\0T\n"s, ms(3));
+  EXPECT_EQ(inner.substr(0, 4), "Q\0T\n"s);
+  EXPECT_NE(inner.substr(4, 3), "00P");
 }
 
 TEST(UrgModelFaults, RandomBadDataSum) {
@@ -337,6 +383,21 @@ TEST(UrgModelFaults, WrongSerialSumIsAWarning) {
   EXPECT_EQ(h.parser.stats().bad_sum, 0u);
   ASSERT_TRUE(h.vv);
   EXPECT_EQ(h.vv->serial, "H0614967");
+}
+
+TEST(UrgModelFaults, VvWithAnExtraLine) {
+  Host h;
+  h.model.faults().vv_extra_line = true;
+  const std::string vv = h.send("VV\n", ms(1));
+  const std::string extra = "SERI:H0614967;V\n" + std::string(kVvExtraLine) + "\n\n";
+  EXPECT_NE(vv.find(extra), std::string::npos) << vv;
+  // The host parser reads it as one more VV line with a wrong sum: a warning, the fields stand.
+  EXPECT_EQ(h.parser.stats().sum_warnings, 1u);
+  ASSERT_TRUE(h.vv);
+  EXPECT_EQ(h.vv->serial, "H0614967");
+  // And the next reply is read as its own.
+  EXPECT_EQ(h.send("QT\n", ms(2)), "QT\n00P\n\n");
+  EXPECT_EQ(h.echoes.back(), "QT");
 }
 
 TEST(UrgModelFaults, HardwareErrorStatus) {
