@@ -74,8 +74,16 @@ EYECONTACT_COMMAND(add_emulate_ptu) {
   static EmulatePtuFlags f;
   cmd->add_option("--link", f.link, "path of the symlink to create (e.g. /tmp/ptu)")->required();
   cmd->add_flag("--banner", f.banner, "print a FLIR-style power-up banner");
-  cmd->add_option("--homing-s", f.homing_s, "power-up homing time in s (no replies meanwhile)")
+  cmd->add_option("--homing-s", f.homing_s,
+                  "power-up homing time in s; input meanwhile is dropped (see below)")
       ->check(CLI::Range(0.0, 600.0));
+  cmd->footer(
+      "While the unit homes (the power-up calibration of --homing-s, or the `R` reset, 10 s)\n"
+      "it does not answer, and every byte the host sends meanwhile is dropped as it arrives:\n"
+      "not echoed, not answered, never run afterwards. The rest of the line holding `R` is\n"
+      "dropped too; `R` ends with `!T!T!P!P*`. A command cut by the end of homing loses its\n"
+      "head (the tail is read on its own). This is the emulator's choice: the manual says\n"
+      "only that the unit does not answer while it homes (docs/protocols.md B7, B9).");
   cmd->add_option("--garbage-prob", f.garbage_prob, "probability of a junk line before a reply")
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--drop-byte-prob", f.drop_byte_prob, "probability that an output byte is lost")

@@ -54,6 +54,16 @@ struct Params {
   // waits up to 30 s; 10 s is a model choice.
   Nanos reset_duration = std::chrono::seconds(10);
   // Power-up calibration: no replies for this long (B7, Part C #11). 0 = ready at power-on.
+  //
+  // Input while homing (power-up calibration or `R`) — the manual only says the unit does not
+  // answer (B7); what follows is the model's choice, pinned by test_ptu_model's
+  // InputDuringHomingIsDiscardedNeverQueued: every byte that arrives is dropped as it comes
+  // (ModelStats::bytes_ignored) — not echoed, not answered, not queued to run afterwards; the
+  // rest of the line that held `R`, input queued behind `A`, and a half-typed command are
+  // dropped when homing starts, and the tokenizer starts afresh when it ends (so the tail of a
+  // command cut by the end of homing is read as a command of its own). With
+  // Faults::startup_busy, power-up calibration instead answers each whole command with
+  // `! Busy: initializing` (still running none of them).
   Nanos power_up_homing = Nanos{0};
   // FLIR v3 style banner at power-on (B7, INDI): the lines, then `Initializing...` whose `*`
   // arrives when calibration ends.

@@ -63,9 +63,9 @@ struct UrgFaults {
   double truncate_probability = 0.0;      // per scan block: data cut short, then LF LF
   bool wrong_serial_sum = false;          // VV SERI line with a wrong sum (urg_c PR #4, Part C)
   // A firmware quirk reported against urg_c: the VV reply carries one line more than its five
-  // fields. Which bytes that line holds is not on record (docs/protocols.md Part C); the model's
-  // choice is kVvExtraLine after the SERI line — no `LABEL:value;` field, no valid sum — so a
-  // host that counts VV's lines, or insists on their sums, trips over it.
+  // fields. Which bytes that line holds is not on record (docs/protocols.md, after A10); the
+  // model's choice is kVvExtraLine after the SERI line — no `LABEL:value;` field, no valid sum —
+  // so a host that counts VV's lines, or insists on their sums, trips over it.
   bool vv_extra_line = false;
   int hardware_error_status = 0;          // 50..97: scans/BM/GD answer with it (0 = healthy)
   bool silent = false;                    // stop answering: input ignored, nothing output

@@ -92,6 +92,14 @@ TEST(PtuCli, EmulateThenProbeJsonMoveAndRefusal) {
   EXPECT_NE(emu.out().find(link), std::string::npos);
 }
 
+TEST(PtuCli, HelpDocumentsWhatHappensToInputWhileHoming) {
+  Process help(kEyecontact, {"emulate", "ptu", "--help"});
+  ASSERT_EQ(help.wait_exit(10s), 0);
+  for (const char* s : {"While the unit homes", "dropped as it arrives", "never run afterwards",
+                        "`R`", "!T!T!P!P*", "docs/protocols.md"})
+    EXPECT_NE(help.out().find(s), std::string::npos) << s << "\n" << help.out();
+}
+
 TEST(PtuCli, ProbeOfAMissingPortFailsWithExit1) {
   test_support::TempDir dir;
   Process probe(kEyecontact, {"probe", "ptu", "--port", dir.path() + "/none", "--json",

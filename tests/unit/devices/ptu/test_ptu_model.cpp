@@ -335,6 +335,45 @@ TEST(PtuModel, PowerUpCalibrationAndBanner) {
   EXPECT_EQ(rig.query("pp "), 0.0);
 }
 
+TEST(PtuModel, InputDuringHomingIsDiscardedNeverQueued) {
+  // What the emulator does with bytes that arrive while the unit homes (model choice, documented
+  // in model.hpp, `eyecontact emulate ptu --help` and docs/protocols.md B9): they are dropped
+  // as they come — no echo, no reply, nothing run later.
+  Params p;  // factory echo on: not even the echo comes back
+  p.power_up_homing = 2s;
+  p.reset_duration = 1s;
+  Rig rig{p};
+  ASSERT_TRUE(rig.model.homing());
+  EXPECT_EQ(rig.send_raw("pp500 "), "");
+  EXPECT_EQ(rig.model.stats().bytes_ignored, 6U);
+  // A command cut by the end of homing loses its head; the tail is read on its own.
+  rig.run_for(1900ms);
+  EXPECT_EQ(rig.send_raw("tp3"), "");
+  EXPECT_TRUE(rig.run_for(200ms).empty()) << "nothing comes out when homing ends (no banner)";
+  EXPECT_FALSE(rig.model.homing());
+  EXPECT_EQ(rig.model.stats().bytes_ignored, 9U);
+  // Echoed (echo is on again) and refused: '00' is no command.
+  EXPECT_EQ(rig.send_raw("00 "), "00 ! Illegal command\r\n");
+  // The move sent while homing never happened, neither did the cut one.
+  rig.run_for(1s);
+  EXPECT_EQ(rig.model.position_pos(Axis::kPan), 0.0);
+  EXPECT_EQ(rig.model.position_pos(Axis::kTilt), 0.0);
+  // `R`: the rest of its own line and everything sent before `!T!T!P!P*` are dropped too.
+  rig.send_raw("ed ft ");
+  rig.parser.feed(rig.model.take_output());
+  const auto before = rig.model.stats().bytes_ignored;
+  EXPECT_EQ(rig.send_raw("r pp700 "), "");
+  EXPECT_EQ(rig.send_raw("tp-200 "), "");
+  EXPECT_EQ(rig.model.stats().bytes_ignored, before + 6 + 7);
+  const auto rs =
+      rig.run_for(2s, [](const Reply& r) { return r.kind == ReplyKind::kResetComplete; });
+  ASSERT_EQ(rs.size(), 1U);
+  EXPECT_EQ(rs[0].kind, ReplyKind::kResetComplete);
+  EXPECT_TRUE(rig.run_for(1s).empty()) << "no late replies for the dropped commands";
+  EXPECT_EQ(rig.query("pp "), 0.0);
+  EXPECT_EQ(rig.query("tp "), 0.0);
+}
+
 // ---- Settings (D46-25) -------------------------------------------------------------------------
 
 TEST(PtuModel, SaveRestoreAndFactoryDefaults) {
