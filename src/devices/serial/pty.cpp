@@ -43,9 +43,9 @@ void PtyDevice::own_link() {
       const int err = errno;
       ::close(fd);
       if (err == EWOULDBLOCK)
-        throw std::runtime_error(link_path_ + " belongs to a running emulator (" +
-                                 describe_lock_holder(lock) + ", holding " + lock +
-                                 "); refusing to take it over");
+        throw std::runtime_error(link_path_ + " belongs to a running emulator: " +
+                                 describe_lock_holder(lock) + " holds " + lock +
+                                 "; refusing to take it over");
       throw std::system_error(err, std::generic_category(), "flock " + lock);
     }
     // Only a lock on the file that is at the path now counts (not one its owner just removed).
@@ -66,7 +66,9 @@ void PtyDevice::own_link() {
 
 void PtyDevice::release_link() {
   if (link_lock_ < 0) return;
-  ::unlink(lock_path().c_str());  // while still locked: nobody takes over a file that goes
+  // Removed while still locked: whoever opened it just before gets a lock on a file that is no
+  // longer at the path, which own_link()'s check refuses (it then makes a fresh one).
+  ::unlink(lock_path().c_str());
   ::close(link_lock_);
   link_lock_ = -1;
 }
