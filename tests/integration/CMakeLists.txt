@@ -43,12 +43,15 @@ endif()
 add_dependencies(test_faults eyecontactd)
 
 # One owner per serial port (issue 16): daemons, probes and emulators as processes on real ptys.
+# The Ports cases hold running daemons to "no fault at all" (devices answering within their
+# timeouts), so they take the realtime lock.
 eyecontact_test(test_ports
   SOURCES test_ports.cpp
   DEPENDS nlohmann_json::nlohmann_json
   LABELS threaded integration
   TIMEOUT 300
-  COST 20)
+  COST 20
+  REALTIME_CASES "Ports.*")
 target_compile_definitions(test_ports PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>"
                                       EYECONTACT_PATH="$<TARGET_FILE:eyecontact>")
 add_dependencies(test_ports eyecontactd eyecontact)

@@ -81,24 +81,47 @@ class SerialLink final : public Link {
   bool open() override {
     close();
     busy_ = false;
-    boost::system::error_code ec;
-    port_.open(path_, ec);
-    if (ec) {
-      if (ec.value() == EBUSY) {
-        // Refused by another owner's TIOCEXCL (below).
+    // Opened and locked by hand before Asio gets the descriptor: Asio's own open() writes its
+    // default line settings (tcsetattr) at once, which a refused second opener must not do to
+    // the owner's line.
+    const int fd = ::open(path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
+      const int err = errno;
+      if (err == EBUSY) {
+        // Refused by another owner's TIOCEXCL (take_ownership).
         busy_ = true;
         error_ = busy_message();
       } else {
-        error_ = fmt::format("cannot open {}: {}", path_, ec.message());
+        error_ = fmt::format("cannot open {}: {}", path_, std::strerror(err));
       }
       return false;
     }
-    if (!take_ownership()) {
-      close();
+    if (!take_ownership(fd)) {
+      ::close(fd);
       return false;
     }
+    boost::system::error_code ec;
+    port_.assign(fd, ec);
+    if (ec) {
+      error_ = fmt::format("cannot use {}: {}", path_, ec.message());
+      if (exclusive_) ::ioctl(fd, TIOCNXCL);
+      exclusive_ = false;
+      ::close(fd);
+      return false;
+    }
+    // Raw bytes, as Asio's open() sets them: no echo, no line editing, no CR/LF translation, no
+    // software flow control; the receiver on, modem lines ignored.
+    termios t{};
+    if (::tcgetattr(fd, &t) == 0) {
+      ::cfmakeraw(&t);
+      t.c_iflag |= IGNPAR;
+      t.c_cflag |= CREAD | CLOCAL;
+      if (::tcsetattr(fd, TCSANOW, &t) != 0) ec.assign(errno, boost::system::system_category());
+    } else {
+      ec.assign(errno, boost::system::system_category());
+    }
     using sp = asio::serial_port_base;
-    port_.set_option(sp::baud_rate(baud_), ec);
+    if (!ec) port_.set_option(sp::baud_rate(baud_), ec);
     if (!ec) port_.set_option(sp::character_size(8), ec);
     if (!ec) port_.set_option(sp::parity(sp::parity::none), ec);
     if (!ec) port_.set_option(sp::stop_bits(sp::stop_bits::one), ec);
@@ -172,10 +195,9 @@ class SerialLink final : public Link {
 
  private:
   // One owner per port, for as long as the link is open. False with error_ (and busy_) set.
-  bool take_ownership() {
-    const int fd = port_.native_handle();
-    // Not inherited by a program the daemon starts (aplay): the lock must end with the link.
-    ::fcntl(fd, F_SETFD, ::fcntl(fd, F_GETFD) | FD_CLOEXEC);
+  // O_CLOEXEC at open: a program the daemon starts (aplay) does not inherit the descriptor, so
+  // the lock ends with the link.
+  bool take_ownership(int fd) {
     // flock(2) binds every process, root included, that asks for it: eyecontactd and the probe
     // commands all do. Non-blocking: a busy port is an answer, not a wait.
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
