@@ -195,7 +195,7 @@ class SerialLink final : public Link {
 
  private:
   // One owner per port, for as long as the link is open. False with error_ (and busy_) set.
-  // O_CLOEXEC at open: a program the daemon starts (aplay) does not inherit the descriptor, so
+  // O_CLOEXEC at open: a program started from this process does not inherit the descriptor, so
   // the lock ends with the link.
   bool take_ownership(int fd) {
     // flock(2) binds every process, root included, that asks for it: eyecontactd and the probe
