@@ -6,7 +6,10 @@
 //
 // Counting: `downs` counts failures — a working device that stops, or a device that fails before
 // it ever worked (absent at start-up). Retries while it stays down are not counted again, so a
-// pulled cable is one fault however many reopen attempts the backoff makes.
+// pulled cable is one fault however many reopen attempts the backoff makes. `busy` counts the
+// outages in which a reopen found the port owned by another process (kBusy), once each: that is
+// news even while the device is down for another reason — someone else has taken the robot's
+// device — and the loop records it as a fault of its own.
 
 #include <atomic>
 #include <cstdint>
@@ -23,6 +26,7 @@ enum class DeviceFault : std::uint8_t {
   kGarbage,      // replies that are not what the protocol allows (dropped, resynchronised)
   kHardware,     // the device reports its own malfunction (URG status 50..97)
   kLostSettings, // the device answers as after a power cycle (PTU echo/verbose back on)
+  kBusy,         // the port is owned (locked) by another process: a second daemon or a probe
 };
 std::string_view to_string(DeviceFault f);
 
@@ -31,6 +35,7 @@ struct HealthSnapshot {
   DeviceFault last = DeviceFault::kNone;  // why it went down the last time
   std::uint64_t downs = 0;    // failures so far
   std::uint64_t garbage = 0;  // garbage items so far (lines, dropped scans, resyncs)
+  std::uint64_t busy = 0;     // outages in which the port was found owned by another process
 };
 
 class DeviceHealth {
@@ -38,10 +43,15 @@ class DeviceHealth {
   // Driver thread. The device works (again).
   void up() {
     failing_ = false;
+    busy_counted_ = false;
     up_.store(true, std::memory_order_release);
   }
   // Driver thread. The device stopped working (or failed before it worked), for `why`.
   void down(DeviceFault why) {
+    if (why == DeviceFault::kBusy && !busy_counted_) {
+      busy_counted_ = true;
+      busy_.fetch_add(1, std::memory_order_release);
+    }
     if (failing_) return;  // already counted: a retry that failed again
     failing_ = true;
     last_.store(static_cast<std::uint8_t>(why), std::memory_order_relaxed);
@@ -56,6 +66,7 @@ class DeviceHealth {
     HealthSnapshot s;
     s.downs = downs_.load(std::memory_order_acquire);
     s.garbage = garbage_.load(std::memory_order_acquire);
+    s.busy = busy_.load(std::memory_order_acquire);
     s.up = up_.load(std::memory_order_acquire);
     s.last = static_cast<DeviceFault>(last_.load(std::memory_order_relaxed));
     return s;
@@ -66,7 +77,9 @@ class DeviceHealth {
   std::atomic<std::uint8_t> last_{0};
   std::atomic<std::uint64_t> downs_{0};
   std::atomic<std::uint64_t> garbage_{0};
-  bool failing_ = false;  // driver thread only
+  std::atomic<std::uint64_t> busy_{0};
+  bool failing_ = false;       // driver thread only
+  bool busy_counted_ = false;  // driver thread only: this outage's kBusy is counted
 };
 
 }  // namespace eyecontact
