@@ -604,9 +604,9 @@ bool PtuDriver::bring_up_once() {
   return true;
 }
 
-bool PtuDriver::start() {
+bool PtuDriver::try_bring_up(Nanos budget) {
   const Nanos t0 = clock_.now();
-  const Nanos deadline = t0 + options_.startup_timeout;
+  const Nanos deadline = t0 + budget;
   while (true) {
     if (bring_up_once()) {
       ever_connected_ = true;
@@ -622,6 +622,12 @@ bool PtuDriver::start() {
     sleep_for(options_.startup_retry);
   }
   link_->close();
+  next_reconnect_ = clock_.now() + backoff_;
+  return false;
+}
+
+bool PtuDriver::start() {
+  if (try_bring_up(options_.startup_timeout)) return true;
   health_.down(bring_up_fault_);
   if (bring_up_fault_ == DeviceFault::kBusy)
     log()->error("PTU on {} is not ours ({}); will keep trying", link_->describe(), last_error_);
@@ -629,29 +635,15 @@ bool PtuDriver::start() {
     log()->error("PTU on {} did not come up within {:.0f} s ({}); will keep trying",
                  link_->describe(), to_seconds(options_.startup_timeout),
                  last_error_.empty() ? "no proper answer" : last_error_);
-  next_reconnect_ = clock_.now() + backoff_;
   return false;
 }
 
 bool PtuDriver::bring_up(Nanos budget) {
-  const Nanos t0 = clock_.now();
-  const Nanos deadline = t0 + budget;
-  while (true) {
-    if (bring_up_once()) {
-      ever_connected_ = true;
-      backoff_ = options_.reconnect_backoff_initial;
-      log()->info("PTU ready after {:.2f} s", to_seconds(clock_.now() - t0));
-      return true;
-    }
-    if (clock_.now() + options_.startup_retry >= deadline) break;
-    sleep_for(options_.startup_retry);
-  }
-  link_->close();
+  if (try_bring_up(budget)) return true;
   log()->info("PTU on {} not up within {:.1f} s ({}); the session starts and the driver keeps "
               "trying",
               link_->describe(), to_seconds(budget),
               last_error_.empty() ? "no proper answer" : last_error_);
-  next_reconnect_ = clock_.now() + backoff_;
   return false;
 }
 

@@ -182,6 +182,9 @@ class PtuDriver final : public PanTiltUnit {
   void discard_until_quiet(std::chrono::milliseconds quiet, std::chrono::milliseconds max);
 
   bool bring_up_once();
+  // bring_up_once() until it works, the port is busy or `budget` is over; on failure the link is
+  // closed and poll() reconnects from the backoff.
+  bool try_bring_up(Nanos budget);
   bool query_unit(PtuUnitInfo& info);
   bool apply_motion_settings(PtuUnitInfo& info);
   void check_reach();
