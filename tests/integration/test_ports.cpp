@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -101,29 +102,34 @@ bool wait_until_running(const fs::path& events) {
       .has_value();
 }
 
-// A running daemon's session ran to its end untouched: exit 0, no fault, and the laser and the
-// PTU delivered after `t_refused` (when the intruders had been turned away).
+// A running daemon went on untouched: the laser and the PTU still deliver after `t_refused`
+// (when the intruders had been turned away); then SIGTERM ends its session (exit 0) and the
+// record shows no fault. The session is long (kOwnerSession_s) and ended by the signal, so a
+// slow machine (the sanitizer builds) cannot end it before the intruders are done.
 void expect_ran_on_untouched(Process& daemon, const fs::path& events, double t_refused) {
+  const auto after = [&](const char* type) {
+    return wait_for_record(events, 30s, [&](const json& e) {
+             return e["type"] == type && e["t"].get<double>() > t_refused;
+           }).has_value();
+  };
+  EXPECT_TRUE(after("ptu")) << "no PTU feedback after the refusals";
+  EXPECT_TRUE(after("body")) << "no laser (body) records after the refusals";
+  daemon.signal(SIGTERM);
   ASSERT_EQ(daemon.wait_exit(60s), 0) << daemon.err();
   const auto ev = read_events(events);
   ASSERT_FALSE(ev.empty());
   EXPECT_EQ(ev.back()["type"], "session_end");
   EXPECT_EQ(ev.back()["faults"], 0) << ev.back();
   EXPECT_TRUE(of_type(ev, "fault").empty()) << of_type(ev, "fault").front();
-  std::size_t ptu_after = 0, bodies_after = 0;
-  for (const auto& e : ev) {
-    if (e["t"].get<double>() <= t_refused) continue;
-    ptu_after += e["type"] == "ptu";
-    bodies_after += e["type"] == "body";
-  }
-  EXPECT_GT(ptu_after, 0u) << "no PTU feedback after the refusals";
-  EXPECT_GT(bodies_after, 0u) << "no laser (body) records after the refusals";
 }
+
+constexpr int kOwnerSession_s = 300;  // ended by SIGTERM once the test has seen what it needs
 
 TEST(Ports, ASecondDaemonOnTheSamePortsRefusesToStartAndTheFirstRunsOn) {
   Bench b;
   ASSERT_TRUE(b.ready());
-  Process first(kDaemon, daemon_args(b.cfg, b.laser, b.ptu, "first", 8), {}, b.dir.path());
+  Process first(kDaemon, daemon_args(b.cfg, b.laser, b.ptu, "first", kOwnerSession_s), {},
+                b.dir.path());
   ASSERT_TRUE(wait_until_running(b.events("first"))) << first.err();
   const std::string holder = "PID " + std::to_string(first.pid());
 
@@ -148,7 +154,8 @@ TEST(Ports, ASecondDaemonOnTheSamePortsRefusesToStartAndTheFirstRunsOn) {
 TEST(Ports, AProbeOnADaemonsPortRefusesAndTheDaemonRunsOn) {
   Bench b;
   ASSERT_TRUE(b.ready());
-  Process daemon(kDaemon, daemon_args(b.cfg, b.laser, b.ptu, "probed", 8), {}, b.dir.path());
+  Process daemon(kDaemon, daemon_args(b.cfg, b.laser, b.ptu, "probed", kOwnerSession_s), {},
+                 b.dir.path());
   ASSERT_TRUE(wait_until_running(b.events("probed"))) << daemon.err();
   const std::string holder = "PID " + std::to_string(daemon.pid()) + " (eyecontactd)";
 
