@@ -61,12 +61,7 @@ int run_emulate_ptu(const EmulatePtuFlags& f) {
   if (f.unplug_after_s) o.unplug_after = from_seconds(*f.unplug_after_s);
   o.replug_after = from_seconds(f.replug_after_s);
 
-  struct sigaction sa {};
-  sa.sa_handler = emulate_ptu_on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGHUP, &sa, nullptr);  // the terminal it ran in went away
+  eyecontact::apps::on_stop_signals(emulate_ptu_on_signal);
 
   eyecontact::SteadyClock clock;
   try {

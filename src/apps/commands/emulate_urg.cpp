@@ -81,12 +81,7 @@ int run_emulate_urg(const EmulateUrgOptions& o) {
 
   // Before the link exists: a stop signal from now on ends the loop, and the destructor removes
   // the link (SIGINT, SIGTERM, SIGHUP never leave it behind).
-  struct sigaction sa {};
-  sa.sa_handler = emulate_urg_on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGHUP, &sa, nullptr);  // the terminal it ran in went away
+  eyecontact::apps::on_stop_signals(emulate_urg_on_stop_signal);
   SteadyClock clock;
   std::optional<scip::UrgEmulator> emulator;
   try {

@@ -10,6 +10,7 @@
 // and is picked up by src/apps/CMakeLists.txt; nothing else needs editing.
 
 #include <CLI/CLI.hpp>
+#include <signal.h>
 
 #include <string>
 #include <vector>
@@ -30,6 +31,15 @@ struct Registrar {
 
 // The subcommand group `name` of root (created on first use), e.g. "emulate", "probe".
 CLI::App* group(CLI::App& root, const std::string& name, const std::string& description);
+
+// The emulators' stop signals: SIGINT, SIGTERM and SIGHUP (the terminal they ran in went away)
+// call `handler`, so the emulator's destructor removes its link whichever ends it.
+inline void on_stop_signals(void (*handler)(int)) {
+  struct sigaction sa {};
+  sa.sa_handler = handler;
+  sigemptyset(&sa.sa_mask);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+}
 
 }  // namespace eyecontact::apps
 

@@ -14,6 +14,7 @@
 #include "eyecontact/vision/camera_capture.hpp"
 #include "test_support/log_capture.hpp"
 #include "test_support/mjpeg_server.hpp"
+#include "test_support/refused_connect.hpp"
 
 namespace eyecontact::vision {
 namespace {
@@ -80,18 +81,12 @@ TEST(CameraStream, AVanishedNetworkCameraIsAFaultAndIsReconnected) {
             << recovered_s << " s after it came back\n";
 }
 
+using test_support::refuse_as_a_closed_port;
+using test_support::refuse_as_the_ip_policy;
+
 // OpenCV's FFmpeg backend says only that an open failed. Under systemd a camera whose address
 // the unit does not allow is refused with EPERM (injected here at the check's connect): the
 // warning then names the policy and what to run.
-int refuse_as_the_ip_policy(int, const sockaddr*, socklen_t) {
-  errno = EPERM;
-  return -1;
-}
-int refuse_as_a_closed_port(int, const sockaddr*, socklen_t) {
-  errno = ECONNREFUSED;
-  return -1;
-}
-
 TEST(CameraStream, AStreamTheServicesIpPolicyRefusesIsNamedInTheWarning) {
   EXPECT_EQ(ip_policy_refusal("http://127.0.0.1:8080/v", 200ms, &refuse_as_the_ip_policy),
             "connect to 127.0.0.1:8080 (from http://127.0.0.1:8080/v): blocked by the service's IP "

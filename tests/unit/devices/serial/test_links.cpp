@@ -21,6 +21,7 @@
 #include "eyecontact/devices/serial/link.hpp"
 #include "eyecontact/devices/serial/pty.hpp"
 #include "test_support/temp_dir.hpp"
+#include "test_support/refused_connect.hpp"
 
 namespace eyecontact::serial {
 namespace {
@@ -254,15 +255,8 @@ TEST(TcpLink, TalksToALoopbackPeerAndSeesItClose) {
   ::close(srv);
 }
 
-// What the kernel's cgroup IP filter answers under systemd's IPAddressDeny=: EPERM, at once.
-int refuse_as_the_ip_policy(int, const sockaddr*, socklen_t) {
-  errno = EPERM;
-  return -1;
-}
-int refuse_as_a_closed_port(int, const sockaddr*, socklen_t) {
-  errno = ECONNREFUSED;
-  return -1;
-}
+using test_support::refuse_as_a_closed_port;
+using test_support::refuse_as_the_ip_policy;
 
 TEST(TcpLink, AConnectTheServicesIpPolicyRefusesSaysSoAndNamesWhatToRun) {
   auto link = make_tcp_link("127.0.0.1", 10940, &refuse_as_the_ip_policy);
