@@ -86,10 +86,13 @@ struct PtuCommand {
 };
 
 // The head motion as the PTU feedback measured it, from the command that started the meter
-// (PtuCommand::start_meter) to now: the pan's extremes and its peak speed, each speed taken over
-// at least PtuMeter::kMinSpan of feedback so one late sample cannot fake a burst.
+// (PtuCommand::start_meter) to now: the pan's extremes and its peak speed. Each speed is taken
+// over at least kMinSpan of feedback and over the longest time its two samples can lie apart
+// (from the older question to the newer answer), so it is a lower bound of the true speed that
+// no scheduling delay can inflate; on a pty it is exact to well under 1 %, on a 9600 bit/s line
+// (≈ 25 ms a poll) it reads up to ≈ 20 % low.
 struct PtuMeter {
-  static constexpr Nanos kMinSpan = std::chrono::milliseconds(60);
+  static constexpr Nanos kMinSpan = std::chrono::milliseconds(100);
   std::uint32_t seq = 0;          // the PtuCommand that started it (0 = none yet)
   std::uint32_t samples = 0;      // feedback samples since
   double pan_min_rad = 0.0;

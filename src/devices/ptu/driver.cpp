@@ -446,13 +446,12 @@ bool PtuDriver::read_position(bool retry) {
   state_.pan_rad = unit_.scale.pan.to_rad(pan_pos_);
   state_.tilt_rad = unit_.scale.tilt.to_rad(tilt_pos_);
   ++stats_.feedback_samples;
-  // The unit took the sample somewhere between question and answer: the midpoint.
-  meter_sample(asked_at + (now - asked_at) / 2);
+  meter_sample(asked_at, now);
   return true;
 }
 
-void PtuDriver::meter_sample(Nanos t) {
-  meter_ring_[meter_ring_head_] = MeterSample{t, pan_pos_};
+void PtuDriver::meter_sample(Nanos asked, Nanos answered) {
+  meter_ring_[meter_ring_head_] = MeterSample{asked, answered, pan_pos_};
   meter_ring_head_ = (meter_ring_head_ + 1) % meter_ring_.size();
   meter_ring_n_ = std::min(meter_ring_n_ + 1, meter_ring_.size());
   PtuMeter& m = state_.meter;
@@ -460,12 +459,16 @@ void PtuDriver::meter_sample(Nanos t) {
   ++m.samples;
   m.pan_min_rad = std::min(m.pan_min_rad, state_.pan_rad);
   m.pan_max_rad = std::max(m.pan_max_rad, state_.pan_rad);
-  // The newest older sample at least kMinSpan before this one.
+  // The unit took each sample somewhere between our question and its answer, so two samples lie
+  // at most from the older question to the newer answer apart: the speed over that time is a
+  // lower bound of the true one, whatever the scheduling did (a late read, a busy emulator).
+  // The newest older sample at least kMinSpan before this one by that measure.
   for (std::size_t k = 1; k < meter_ring_n_; ++k) {
     const MeterSample& old =
         meter_ring_[(meter_ring_head_ + meter_ring_.size() - 1 - k) % meter_ring_.size()];
-    if (t - old.t < PtuMeter::kMinSpan) continue;
-    const double v = std::abs(unit_.scale.pan.to_rad(pan_pos_ - old.pan_pos)) / to_seconds(t - old.t);
+    const Nanos span = answered - old.asked;
+    if (span < PtuMeter::kMinSpan) continue;
+    const double v = std::abs(unit_.scale.pan.to_rad(pan_pos_ - old.pan_pos)) / to_seconds(span);
     m.peak_speed_rad_s = std::max(m.peak_speed_rad_s, v);
     break;
   }

@@ -188,7 +188,7 @@ class PtuDriver final : public PanTiltUnit {
   bool query_unit(PtuUnitInfo& info);
   bool apply_motion_settings(PtuUnitInfo& info);
   void check_reach();
-  void meter_sample(Nanos t);
+  void meter_sample(Nanos asked, Nanos answered);
   bool read_position(bool retry);
   void lose_link(std::string_view why, DeviceFault fault);
   void lose_link(std::string_view why) { lose_link(why, link_fault_); }
@@ -235,12 +235,14 @@ class PtuDriver final : public PanTiltUnit {
   Nanos move_started_{0};
   // The last sample that differed from the one before (long ago at first).
   Nanos last_motion_at_{std::numeric_limits<std::int64_t>::min() / 2};
-  // Motion meter: the recent samples (midpoint of question and answer, pan position).
+  // Motion meter: the recent samples (when asked, when answered, pan position). 32 reach back
+  // well over PtuMeter::kMinSpan at the fastest poll rate.
   struct MeterSample {
-    Nanos t{0};
+    Nanos asked{0};
+    Nanos answered{0};
     std::int32_t pan_pos = 0;
   };
-  std::array<MeterSample, 16> meter_ring_{};
+  std::array<MeterSample, 32> meter_ring_{};
   std::size_t meter_ring_n_ = 0;    // valid entries
   std::size_t meter_ring_head_ = 0; // next write
   std::optional<std::int32_t> pan_speed_sent_, tilt_speed_sent_;
