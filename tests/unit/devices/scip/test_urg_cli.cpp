@@ -41,6 +41,26 @@ bool wait_for_symlink(const std::string& path, std::chrono::milliseconds timeout
   return false;
 }
 
+// `eyecontact emulate urg EMU_FLAGS` on a fresh link, then `probe laser --scans N --json` on it:
+// the probe's JSON (the emulator ends with SIGTERM and exit 0).
+nlohmann::json probe_an_emulator(const std::vector<std::string>& emu_flags, int scans) {
+  eyecontact::test_support::TempDir dir;
+  const std::string link = dir.path() + "/laser";
+  std::vector<std::string> emu_args = {"emulate", "urg", "--link", link};
+  emu_args.insert(emu_args.end(), emu_flags.begin(), emu_flags.end());
+  Process emu(kEyecontact, emu_args);
+  EXPECT_TRUE(wait_for_symlink(link, 60s));
+  const std::string out = dir.path() + "/probe.json";
+  Process probe("/bin/sh", to_file(out, {"probe", "laser", "--port", link, "--scans",
+                                         std::to_string(scans), "--json"}));
+  EXPECT_EQ(probe.wait_exit(15s), 0) << probe.err();
+  nlohmann::json j = nlohmann::json::parse(slurp(out), nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << slurp(out);
+  emu.signal(SIGTERM);
+  EXPECT_EQ(emu.wait_exit(5s), 0);
+  return j;
+}
+
 TEST(UrgCli, ProbeReadsTheEmulatorAsJson) {
   eyecontact::test_support::TempDir dir;
   const std::string link = dir.path() + "/laser";
@@ -83,21 +103,10 @@ TEST(UrgCli, ProbeReadsTheEmulatorAsJson) {
 }
 
 TEST(UrgCli, ProbeSurvivesAFaultyEmulator) {
-  eyecontact::test_support::TempDir dir;
-  const std::string link = dir.path() + "/laser";
-  Process emu(kEyecontact, {"emulate", "urg", "--link", link, "--boot-scip2", "--bad-sum-every",
-                            "2", "--garbage-prob", "0.2", "--seed", "3"});
-  ASSERT_TRUE(wait_for_symlink(link, 60s));
-  const std::string out = dir.path() + "/probe.json";
-  Process probe("/bin/sh",
-                to_file(out, {"probe", "laser", "--port", link, "--scans", "4", "--json"}));
-  ASSERT_EQ(probe.wait_exit(15s), 0) << probe.err();
-  nlohmann::json j;
-  ASSERT_NO_THROW(j = nlohmann::json::parse(slurp(out))) << slurp(out);
+  const nlohmann::json j = probe_an_emulator(
+      {"--boot-scip2", "--bad-sum-every", "2", "--garbage-prob", "0.2", "--seed", "3"}, 4);
   EXPECT_EQ(j["scans"].size(), 4u);
   EXPECT_GT(j["errors"]["dropped_bad_sum"].get<int>(), 0);
-  emu.signal(SIGTERM);
-  EXPECT_EQ(emu.wait_exit(5s), 0);
 }
 
 TEST(UrgCli, HelpSaysTheEmulatorBootsInScip11) {
@@ -109,36 +118,15 @@ TEST(UrgCli, HelpSaysTheEmulatorBootsInScip11) {
   EXPECT_NE(help.out().find("every Nth scan reply"), std::string::npos) << help.out();
   EXPECT_NE(help.out().find("--vv-extra-line"), std::string::npos) << help.out();
   // And it does boot in SCIP 1.1: the probe has to switch it.
-  eyecontact::test_support::TempDir dir;
-  const std::string link = dir.path() + "/laser";
-  Process emu(kEyecontact, {"emulate", "urg", "--link", link});
-  ASSERT_TRUE(wait_for_symlink(link, 60s));
-  const std::string out = dir.path() + "/probe.json";
-  Process probe("/bin/sh", to_file(out, {"probe", "laser", "--port", link, "--scans", "0",
-                                         "--json"}));
-  ASSERT_EQ(probe.wait_exit(15s), 0) << probe.err();
-  EXPECT_EQ(nlohmann::json::parse(slurp(out))["scip11_switched"], true);
-  emu.signal(SIGTERM);
-  EXPECT_EQ(emu.wait_exit(5s), 0);
+  EXPECT_EQ(probe_an_emulator({}, 0)["scip11_switched"], true);
 }
 
 TEST(UrgCli, TheProbeSurvivesTheVvExtraLineQuirk) {
-  eyecontact::test_support::TempDir dir;
-  const std::string link = dir.path() + "/laser";
-  Process emu(kEyecontact, {"emulate", "urg", "--link", link, "--vv-extra-line"});
-  ASSERT_TRUE(wait_for_symlink(link, 60s));
-  const std::string out = dir.path() + "/probe.json";
-  Process probe("/bin/sh",
-                to_file(out, {"probe", "laser", "--port", link, "--scans", "3", "--json"}));
-  ASSERT_EQ(probe.wait_exit(15s), 0) << probe.err();
-  nlohmann::json j;
-  ASSERT_NO_THROW(j = nlohmann::json::parse(slurp(out))) << slurp(out);
+  const nlohmann::json j = probe_an_emulator({"--vv-extra-line"}, 3);
   EXPECT_EQ(j["scans"].size(), 3u);
   EXPECT_EQ(j["serial"], "H0614967");
   EXPECT_GE(j["errors"]["sum_warnings"].get<int>(), 1);
   EXPECT_EQ(j["errors"]["connect_failures"], 0);
-  emu.signal(SIGTERM);
-  EXPECT_EQ(emu.wait_exit(5s), 0);
 }
 
 TEST(UrgCli, ExitCodesForBadFlagsAndAMissingDevice) {
