@@ -35,8 +35,8 @@ record:                   # the experiment record <session>/events.jsonl
 
 logging:                  # the operator log (stderr / journal, and operator.log)
   level: info             # trace|debug|info|warn|error|critical|off, or per logger:
-                          # "info,laser=debug". Loggers: core loop record laser ptu camera body
-                          # head srm fsm eyes speech sim control. SPDLOG_LEVEL, then
+                          # "info,laser=debug". Loggers: core loop record laser ptu camera head
+                          # fdm body srm fsm eyes speech sim. SPDLOG_LEVEL, then
                           # --log-level, override this.
   to_file: true           # also write operator.log into the session folder
 

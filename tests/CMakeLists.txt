@@ -14,6 +14,12 @@ if(EYECONTACT_BENCH)
   add_subdirectory(bench)
 endif()
 
+# Checks over the source tree itself.
+add_test(NAME source.loggers_used
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/source/check-loggers.cmake)
+set_tests_properties(source.loggers_used PROPERTIES LABELS "source" TIMEOUT 60)
+
 # tools/eyecontact-review (issue 8): Python unittest on hand-made session folders, run by
 # Debian's interpreter (python3-pandas & co.; another python3 may come first on PATH).
 add_test(NAME review.unit

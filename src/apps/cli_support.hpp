@@ -7,6 +7,8 @@
 #include <iostream>
 #include <string>
 
+#include "eyecontact/core/exit_code.hpp"
+
 namespace eyecontact::apps {
 
 // CLI11 (2.1) hands an option that needs a value the next word even when that word is another
@@ -54,7 +56,7 @@ inline int parse_command_line(CLI::App& app, int argc, char** argv) {
   if (const std::string why = option_value_mix_up(app, argc, argv); !why.empty()) {
     const std::string name = app.get_name();
     std::cerr << name << ": " << why << "\nTry '" << name << " --help' for usage.\n";
-    return 2;
+    return eyecontact::kExitUsage;
   }
   try {
     app.parse(argc, argv);
@@ -64,8 +66,9 @@ inline int parse_command_line(CLI::App& app, int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);
     const std::string name = app.get_name();
     std::cerr << name << ": " << e.what() << "\nTry '" << name << " --help' for usage.\n";
-    return 2;
+    return eyecontact::kExitUsage;
   }
 }
 
-}  // namespace eyecontact::apps
+}  // namespace eyecontact::apps#include "eyecontact/core/exit_code.hpp"
+

@@ -6,6 +6,7 @@
 
 #include "cli_support.hpp"
 #include "commands/registry.hpp"
+#include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/version.hpp"
 
 namespace eyecontact::apps {
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
     if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
   } catch (const std::exception& e) {
     std::cerr << "eyecontact: " << e.what() << "\n";
-    return 1;
+    return eyecontact::kExitFailure;
   }
   return ctx.exit_code;
 }

@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
     auto plan = eyecontact::sim::make_fault_plan(std::move(faults), &error);
     if (!plan) {
       std::cerr << "eyecontactd: --sim-fault: " << error << "\n" << app.help() << "\n";
-      return 2;
+      return eyecontact::kExitUsage;
     }
     o.sim_faults = std::move(*plan);
   }

@@ -269,4 +269,21 @@ void EyeContactFsm::on_transition(std::string_view from, std::string_view to) {
   ctx_.sink.submit(r);
 }
 
+FsmParams FsmParams::from_config(const Config& c) {
+  FsmParams p;
+  p.observe_s = c.session.observe_s;
+  p.response_wait_s = c.behaviour.response_wait_s;
+  p.action_timeout_s = c.behaviour.action_timeout_s;
+  p.ht_speed_rad_s = c.behaviour.ht_speed_rad_s;
+  p.hs_amplitude_rad = c.behaviour.hs_amplitude_rad;
+  p.hs_speed_rad_s = c.behaviour.hs_speed_rad_s;
+  p.away_speed_rad_s = c.behaviour.away_speed_rad_s;
+  p.rest_pan_rad = c.behaviour.rest_pan_rad;
+  p.blink_s = c.output.eyes.blink_duration_s;
+  p.reference_term = c.output.speech.text;
+  p.robot_head = c.frames.robot_head;
+  p.gaze_end_timeout_s = c.behaviour.gaze_end_timeout_s;
+  return p;
+}
+
 }  // namespace eyecontact

@@ -75,4 +75,10 @@ bool MotionPlanner::tick(const PtuState* state, PtuCommand& out) {
   return true;
 }
 
+MotionPlanParams MotionPlanParams::from_config(const Config& c) {
+  MotionPlanParams p;
+  p.arrive_tolerance_rad = c.behaviour.arrive_tolerance_rad;
+  return p;
+}
+
 }  // namespace eyecontact

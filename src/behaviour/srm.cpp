@@ -128,4 +128,19 @@ bool SituationRecorder::observe(const SituationEstimate& estimate, RecordSink& s
   return true;
 }
 
+SrmParams SrmParams::from_config(const Config& c) {
+  SrmParams p;
+  p.cfov_alpha_max_rad = c.srm.cfov_alpha_max_rad;
+  p.npfov_alpha_max_rad = c.srm.npfov_alpha_max_rad;
+  p.fpfov_alpha_max_rad = c.srm.fpfov_alpha_max_rad;
+  p.beta_max_rad = c.srm.beta_max_rad;
+  p.ofov_theta_min_rad = c.srm.ofov_theta_min_rad;
+  p.debounce_frames = c.srm.debounce_frames;
+  p.robot_head = c.frames.robot_head;
+  p.robot_head_height_m = c.frames.robot_head_height_m;
+  p.head_timeout_s = c.srm.head_timeout_s;
+  p.body_timeout_s = c.srm.body_timeout_s;
+  return p;
+}
+
 }  // namespace eyecontact

@@ -79,8 +79,8 @@ void init(const Options& options) {
   g_initialised = true;
 }
 
-std::shared_ptr<spdlog::logger> get(std::string_view name) {
-  std::string n(name);
+std::shared_ptr<spdlog::logger> get(LoggerName name) {
+  std::string n(name.view());
   if (auto l = spdlog::get(n)) return l;
   std::lock_guard lock(g_mutex);
   if (auto l = spdlog::get(n)) return l;

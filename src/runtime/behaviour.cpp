@@ -31,53 +31,11 @@ struct UtteranceScratch {
   output::UtteranceResult result;
 };
 
-FsmParams fsm_params_from(const Config& c) {
-  FsmParams p;
-  p.observe_s = c.session.observe_s;
-  p.response_wait_s = c.behaviour.response_wait_s;
-  p.action_timeout_s = c.behaviour.action_timeout_s;
-  p.ht_speed_rad_s = c.behaviour.ht_speed_rad_s;
-  p.hs_amplitude_rad = c.behaviour.hs_amplitude_rad;
-  p.hs_speed_rad_s = c.behaviour.hs_speed_rad_s;
-  p.away_speed_rad_s = c.behaviour.away_speed_rad_s;
-  p.rest_pan_rad = c.behaviour.rest_pan_rad;
-  p.blink_s = c.output.eyes.blink_duration_s;
-  p.reference_term = c.output.speech.text;
-  p.robot_head = c.frames.robot_head;
-  p.gaze_end_timeout_s = c.behaviour.gaze_end_timeout_s;
-  return p;
-}
-
-SrmParams srm_params_from(const Config& c) {
-  SrmParams p;
-  p.cfov_alpha_max_rad = c.srm.cfov_alpha_max_rad;
-  p.npfov_alpha_max_rad = c.srm.npfov_alpha_max_rad;
-  p.fpfov_alpha_max_rad = c.srm.fpfov_alpha_max_rad;
-  p.beta_max_rad = c.srm.beta_max_rad;
-  p.ofov_theta_min_rad = c.srm.ofov_theta_min_rad;
-  p.debounce_frames = c.srm.debounce_frames;
-  p.robot_head = c.frames.robot_head;
-  p.robot_head_height_m = c.frames.robot_head_height_m;
-  p.head_timeout_s = c.srm.head_timeout_s;
-  p.body_timeout_s = c.srm.body_timeout_s;
-  return p;
-}
-
-MotionPlanParams motion_params_from(const Config& c) {
-  const FsmParams f = fsm_params_from(c);
-  MotionPlanParams p;
-  p.pan_min_rad = f.pan_min_rad;
-  p.pan_max_rad = f.pan_max_rad;
-  p.max_speed_rad_s = f.max_speed_rad_s;
-  p.arrive_tolerance_rad = c.behaviour.arrive_tolerance_rad;
-  return p;
-}
-
 Behaviour::Behaviour(const Config& config, MethodSpec method, Channels& channels,
                      RecordSink& records, BehaviourPorts ports, Nanos origin)
-    : params_(fsm_params_from(config)),
+    : params_(FsmParams::from_config(config)),
       fsm_(params_, std::move(method), records),
-      planner_(motion_params_from(config)),
+      planner_(MotionPlanParams::from_config(config)),
       channels_(channels),
       records_(records),
       ports_(ports),
@@ -114,6 +72,11 @@ void Behaviour::tick(Nanos now, const WorldSnapshot& world, OperatorOverride op)
   in.op = op;
   in.hold = world.hold;
   for (const Command& c : fsm_.tick(in)) dispatch(c, now);
+  if (const std::string_view state = fsm_.state(); state != said_state_) {
+    // A handful a session; the record has each transition with its time.
+    logging::get("fsm")->info("{} → {}", said_state_.empty() ? "start" : said_state_, state);
+    said_state_ = state;
+  }
   hold_head(world);
   PtuCommand out;
   if (planner_.tick(world.ptu ? &*world.ptu : nullptr, out)) push_ptu(out);

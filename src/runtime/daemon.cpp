@@ -332,7 +332,7 @@ int run_daemon(const DaemonOptions& o) {
   // 5. Threads.
   // SRM (its own thread), speech and eyes (their own threads; not in fast lockstep, where
   // speech is synthesised in the loop and the eyes are off).
-  Srm srm(srm_params_from(cfg));
+  Srm srm(SrmParams::from_config(cfg));
   Components components = devices ? devices->components() : Components{};
   components.srm = &srm;
   std::unique_ptr<output::Speaker> speaker;

@@ -67,22 +67,6 @@ scip::RoomSceneConfig sim_room_scene(const Config& c) {
   return room;
 }
 
-BodyTrackerParams tracker_params(const Config& c) {
-  BodyTrackerParams p;
-  p.laser_pose = c.frames.laser;
-  p.tracking_distance_m = c.body.tracking_distance_m;
-  p.shoulder_semi_axis_m = c.body.shoulder_semi_axis_m;
-  p.depth_semi_axis_m = c.body.depth_semi_axis_m;
-  p.sigma_d_m2 = c.body.sigma_d_m * c.body.sigma_d_m;
-  p.particles = c.body.particles;
-  p.max_tracks = c.body.max_tracks;
-  p.birth_scans = c.body.birth_scans;
-  p.death_misses = c.body.death_misses;
-  p.max_turn_rate_rad_s = c.body.max_turn_rate_rad_s;
-  p.seed = c.sim.seed;
-  return p;
-}
-
 // The simulated lab's PTU: a PTU-D46-17 in the configured step mode (sim.ptu_step_mode).
 ptu::Params sim_ptu_params(const Config& c) {
   const ptu::StepMode mode = c.sim.ptu_full_step ? ptu::StepMode::kFull : ptu::StepMode::kHalf;
@@ -166,7 +150,7 @@ Devices::Devices(const Config& c, bool sim, const std::filesystem::path& folder,
     ptu_ = std::make_unique<ptu::PtuDriver>(std::move(ptu_link), ptu_clock_ ? *ptu_clock_ : clock,
                                             po);
   }
-  tracker_ = std::make_unique<EllipseBodyTracker>(tracker_params(c));
+  tracker_ = std::make_unique<EllipseBodyTracker>(BodyTrackerParams::from_config(c));
   // HDTM on the robot: the camera pipeline or head poses from another tracker over UDP
   // (vision.source). A missing model or an unbindable port throws: the daemon refuses to start.
   // The vision models are loaded here and only here, each only if the config uses it

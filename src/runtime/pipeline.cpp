@@ -63,6 +63,7 @@ class ParticleFilterStage final : public Stage {
       ch_.bodies_to_srm.try_push(bodies_);
       ch_.srm_bell.ring();
       write_records(now);
+      say_what_changed();
     }
     return n;
   }
@@ -86,12 +87,31 @@ class ParticleFilterStage final : public Stage {
     }
   }
 
+  // The operator log's line when people come and go or the target changes (rare; the records
+  // have every scan).
+  void say_what_changed() {
+    const std::uint32_t target = bodies_.count > 0 ? bodies_.bodies[0].id : 0;
+    if (bodies_.count == said_count_ && target == said_target_) return;
+    said_count_ = bodies_.count;
+    said_target_ = target;
+    if (target == 0) {
+      logging::get("body")->info("no person tracked");
+    } else {
+      const BodyEstimate& b = bodies_.bodies[0];
+      logging::get("body")->info("{} tracked; target #{} at ({:.2f}, {:.2f}) m, {:.2f} m away",
+                                 bodies_.count == 1 ? "1 person" : "2 people", target,
+                                 b.pose.x_m, b.pose.y_m, b.distance_m);
+    }
+  }
+
   Channels& ch_;
   BodyTracker* tracker_;
   RecordSink* records_;
   Nanos origin_;
   LaserScan scan_;
   BodySet bodies_;
+  std::size_t said_count_ = 0;
+  std::uint32_t said_target_ = 0;
 };
 
 class CameraCaptureStage final : public Stage {
@@ -174,6 +194,10 @@ class SrmStage final : public Stage {
       next_frame_ = now + frame_ * 9 / 10;
       estimate_ = srm_->estimate(now);
       ch_.situation.publish(estimate_);
+      if (estimate_.recognised != said_) {
+        said_ = estimate_.recognised;
+        logging::get("srm")->info("situation {}", to_string(said_));
+      }
       if (records_) {
         SituationEstimate e = estimate_;
         e.stamp = now - origin_;  // records speak session time
@@ -195,6 +219,7 @@ class SrmStage final : public Stage {
   HeadObservation head_;
   SituationEstimate estimate_;
   SituationRecorder recorder_;
+  Situation said_ = Situation::UNKNOWN;
 };
 
 class PtuDriverStage final : public Stage {

@@ -20,6 +20,7 @@ SimRoomParams SimRoomParams::from_config(const Config& c) {
   p.painting_distance_m = c.sim.paintings.distance_m;
   p.painting_height_m = c.sim.paintings.height_m;
   p.painting_bearing_rad = c.sim.paintings.bearing_rad;
+  p.srm = SrmParams::from_config(c);  // the sim's situations are the daemon's
   return p;
 }
 

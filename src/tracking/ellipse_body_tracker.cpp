@@ -278,4 +278,20 @@ void EllipseBodyTracker::fill(BodySet& out) const {
   }
 }
 
+BodyTrackerParams BodyTrackerParams::from_config(const Config& c) {
+  BodyTrackerParams p;
+  p.laser_pose = c.frames.laser;
+  p.tracking_distance_m = c.body.tracking_distance_m;
+  p.shoulder_semi_axis_m = c.body.shoulder_semi_axis_m;
+  p.depth_semi_axis_m = c.body.depth_semi_axis_m;
+  p.sigma_d_m2 = c.body.sigma_d_m * c.body.sigma_d_m;
+  p.particles = c.body.particles;
+  p.max_tracks = c.body.max_tracks;
+  p.birth_scans = c.body.birth_scans;
+  p.death_misses = c.body.death_misses;
+  p.max_turn_rate_rad_s = c.body.max_turn_rate_rad_s;
+  p.seed = c.sim.seed;
+  return p;
+}
+
 }  // namespace eyecontact

@@ -95,8 +95,9 @@ endif()
 
 # `eyecontact track` over raw URG-04LX captures made by the sensor model.
 eyecontact_test(test_track SOURCES test_track.cpp DEPENDS eyecontact::devices eyecontact::tracking nlohmann_json::nlohmann_json LABELS integration)
-target_compile_definitions(test_track PRIVATE EYECONTACT_PATH="$<TARGET_FILE:eyecontact>")
-add_dependencies(test_track eyecontact)
+target_compile_definitions(test_track PRIVATE EYECONTACT_PATH="$<TARGET_FILE:eyecontact>"
+                                              EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>")
+add_dependencies(test_track eyecontact eyecontactd)
 
 # `eyecontact head` on packaged photos (issue 5): JSON faces, no face, a missing model.
 add_test(NAME eyecontact_head_json

@@ -39,8 +39,12 @@ using test_support::read_events;
 const std::string kDaemon = EYECONTACTD_PATH;
 #ifdef EYECONTACT_SLOW_BUILD
 constexpr auto kPromptStop = 4s;  // sanitizers: the same shutdown, several times slower
+// A robot start with the vision models: dlib's 100 MB predictor is parsed by instrumented
+// template code, which under ThreadSanitizer on a loaded CI machine took over a minute.
+constexpr auto kRobotRunLimit = 240s;
 #else
 constexpr auto kPromptStop = 1s;  // the release binary's promise
+constexpr auto kRobotRunLimit = 60s;
 #endif
 
 
@@ -348,7 +352,7 @@ RobotRun run_robot(const std::string& dir, const std::string& name, const std::s
   args.insert(args.end(), flags.begin(), flags.end());
   Process p(kDaemon, args, {}, dir);
   RobotRun r;
-  EXPECT_EQ(p.wait_exit(60s), 0) << name << ": " << p.err();
+  EXPECT_EQ(p.wait_exit(kRobotRunLimit), 0) << name << ": " << p.err();
   const fs::path folder = fs::path(dir) / "logs" / name;
   const auto events = read_events(folder / "events.jsonl");
   if (!events.empty()) r.start = events.front();

@@ -11,7 +11,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +22,7 @@
 #include "eyecontact/devices/scip/request.hpp"
 #include "eyecontact/devices/scip/urg04lx.hpp"
 #include "eyecontact/devices/scip/urg_model.hpp"
+#include "test_support/events.hpp"
 #include "test_support/process.hpp"
 #include "test_support/scan_synth.hpp"
 #include "test_support/temp_dir.hpp"
@@ -31,6 +34,7 @@ using namespace std::chrono_literals;
 using test_support::Process;
 
 const std::string kTool = EYECONTACT_PATH;
+const std::string kDaemon = EYECONTACTD_PATH;
 constexpr std::uint32_t kWrap = 1u << 24;
 
 // The URG sees the synthesiser's room and bodies: steps 44..725 ray-cast, the rest no echo.
@@ -231,6 +235,59 @@ TEST(Track, ReportsBodiesInTheRoomFrameOfTheConfiguredLaserPose) {
   ASSERT_EQ(human.code, 0) << human.err;
   EXPECT_EQ(std::count(human.out.begin(), human.out.end(), '\n'), 30);
   EXPECT_NE(human.out.find("#1 x=2.0"), std::string::npos) << human.out;
+}
+
+// The daemon and `eyecontact track` build their tracker through one function
+// (BodyTrackerParams::from_config): a simulated session's laser capture, replayed with the
+// session's config.yaml, gives the session's `body` records scan by scan. The config moves
+// body.* and the seed off their defaults, so a tool that ignored them would track otherwise.
+TEST(Track, ReplayOfASessionsCaptureGivesTheDaemonsBodyRecords) {
+  test_support::TempDir dir;
+  const std::string cfg = dir.path() + "/replay.yaml";
+  write_file(cfg,
+             "session: {log_dir: logs, observe_s: 60}\n"
+             "body: {particles: 250, shoulder_semi_axis_m: 0.21, sigma_d_m: 0.04, birth_scans: 4}\n"
+             "output:\n  speech: {playback: false}\n"
+             "sim: {seed: 7}\n");
+  Process d(kDaemon, {"--config", cfg, "--sim", "--fast", "--duration", "12", "--session", "s"},
+            {}, dir.path());
+  ASSERT_EQ(d.wait_exit(120s), 0) << d.err();
+  const std::filesystem::path folder = std::filesystem::path(dir.path()) / "logs" / "s";
+
+  // The daemon's body records, grouped by scan (one record per body, the scan's time).
+  std::map<double, std::vector<nlohmann::json>> by_scan;
+  for (const nlohmann::json& e : test_support::read_events(folder / "events.jsonl"))
+    if (e["type"] == "body") by_scan[e["t"].get<double>()].push_back(e);
+  std::vector<std::vector<nlohmann::json>> daemon;
+  for (auto& [t, bodies] : by_scan) daemon.push_back(std::move(bodies));
+  ASSERT_GE(daemon.size(), 80u);  // 10 scans/s for 12 s, less the births
+
+  const ToolRun r = run_tool({"track", (folder / "laser.scip").string(), "--config",
+                              (folder / "config.yaml").string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<nlohmann::json> replay;
+  for (nlohmann::json& line : json_lines(r.out))
+    if (!line["bodies"].empty()) replay.push_back(std::move(line));
+  ASSERT_EQ(replay.size(), daemon.size()) << r.err;
+  for (std::size_t k = 0; k < daemon.size(); ++k) {
+    const nlohmann::json& bodies = replay[k]["bodies"];
+    ASSERT_EQ(bodies.size(), daemon[k].size()) << "scan " << k << ": " << replay[k].dump();
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const nlohmann::json& a = daemon[k][i];
+      const nlohmann::json& b = bodies[i];
+      // The record rounds to mm and 0.1°, the tool to 0.1 mm and 0.01°.
+      EXPECT_EQ(a["id"], b["id"]) << k;
+      EXPECT_NEAR(a["x"].get<double>(), b["x"].get<double>(), 6e-4) << k;
+      EXPECT_NEAR(a["y"].get<double>(), b["y"].get<double>(), 6e-4) << k;
+      const double dth = std::remainder(a["theta_deg"].get<double>() - b["theta_deg"].get<double>(), 360.0);
+      EXPECT_LT(std::abs(dth), 0.06) << k << ": " << a.dump() << " vs " << b.dump();
+    }
+  }
+  // A different seed is a different filter: the identity above is not a coincidence.
+  const ToolRun other = run_tool({"track", (folder / "laser.scip").string(), "--config",
+                                  (folder / "config.yaml").string(), "--json", "--seed", "8"});
+  ASSERT_EQ(other.code, 0) << other.err;
+  EXPECT_NE(other.out, r.out);
 }
 
 TEST(Track, GarbageOnlyIsNotACrash) {

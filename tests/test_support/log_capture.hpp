@@ -23,7 +23,7 @@ class LogCapture {
     std::string text;
   };
 
-  explicit LogCapture(std::string_view logger)
+  explicit LogCapture(logging::LoggerName logger)
       : logger_(logging::get(logger)), sink_(std::make_shared<Sink>()) {
     logger_->sinks().push_back(sink_);
   }

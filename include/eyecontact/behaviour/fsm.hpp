@@ -55,33 +55,41 @@
 #include <string_view>
 
 #include "eyecontact/behaviour/commands.hpp"
+#include "eyecontact/behaviour/motion_plan.hpp"
 #include "eyecontact/behaviour/method_table.hpp"
 #include "eyecontact/behaviour/state_machine.hpp"
 #include "eyecontact/core/clock.hpp"
+#include "eyecontact/core/config.hpp"
 #include "eyecontact/core/geometry.hpp"
 #include "eyecontact/core/record_sink.hpp"
 
 namespace eyecontact {
 
+// The FSM's parameters. Those the config sets take their defaults from it (core/config.hpp is
+// the one place a default lives); from_config() is the one mapping. Table 1's limits are the
+// MotionPlanParams constants.
 struct FsmParams {
-  double observe_s = 60.0;         // §6.3: silent tracking first
-  double response_wait_s = 4.0;    // §4.3: wait about 4 s after each attempt
-  double action_timeout_s = 5.0;   // an action without completion feedback ends after this
-  double ht_speed_rad_s = deg_to_rad(120.0);   // §4.3: HT at 120°/s
-  double hs_amplitude_rad = deg_to_rad(30.0);  // §4.3: HS ±30°
-  double hs_speed_rad_s = deg_to_rad(240.0);   // §4.3: HS at 240°/s
-  double away_speed_rad_s = deg_to_rad(120.0);
-  double rest_pan_rad = 0.0;       // AWAY target, relative to pan zero (frames.robot_head yaw)
-  double blink_s = 3.0;            // BLINK used as a ladder action
-  std::string reference_term = "excuse me";  // §4.3 RT
+  double observe_s = SessionConfig{}.observe_s;                  // §6.3: silent tracking first
+  double response_wait_s = BehaviourConfig{}.response_wait_s;    // §4.3: about 4 s an attempt
+  double action_timeout_s = BehaviourConfig{}.action_timeout_s;  // no completion feedback: ends
+  double ht_speed_rad_s = BehaviourConfig{}.ht_speed_rad_s;      // §4.3: HT at 120°/s
+  double hs_amplitude_rad = BehaviourConfig{}.hs_amplitude_rad;  // §4.3: HS ±30°
+  double hs_speed_rad_s = BehaviourConfig{}.hs_speed_rad_s;      // §4.3: HS at 240°/s
+  double away_speed_rad_s = BehaviourConfig{}.away_speed_rad_s;
+  double rest_pan_rad = BehaviourConfig{}.rest_pan_rad;  // AWAY target, relative to pan zero
+  double blink_s = EyesConfig{}.blink_duration_s;        // BLINK used as a ladder action
+  std::string reference_term = SpeechConfig{}.text;      // §4.3 RT
   // Table 1 limits; no command leaves them, whatever a plan says (SPEC "Hardware facts").
-  double pan_min_rad = deg_to_rad(-159.0);
-  double pan_max_rad = deg_to_rad(159.0);
-  double max_speed_rad_s = deg_to_rad(300.0);
-  Pose2 robot_head{1.5, 1.0, kPi};  // pan axis; yaw = pan zero (frames.robot_head)
+  double pan_min_rad = kTable1PanMinRad;
+  double pan_max_rad = kTable1PanMaxRad;
+  double max_speed_rad_s = kTable1MaxSpeedRadS;
+  Pose2 robot_head = FramesConfig{}.robot_head;  // pan axis; yaw = pan zero (frames.robot_head)
   // DONE waits at most this long for the face to be lost before writing the episode (the gaze
   // time is then cut there and marked gaze_censored).
-  double gaze_end_timeout_s = 10.0;
+  double gaze_end_timeout_s = BehaviourConfig{}.gaze_end_timeout_s;
+
+  static FsmParams from_config(const Config& c);
+  bool operator==(const FsmParams&) const = default;
 };
 
 enum class OperatorOverride : std::uint8_t { kNone, kAbort, kForceNext };

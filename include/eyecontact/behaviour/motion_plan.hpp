@@ -11,16 +11,26 @@
 #include <cstdint>
 
 #include "eyecontact/behaviour/commands.hpp"
+#include "eyecontact/core/config.hpp"
 #include "eyecontact/core/geometry.hpp"
 #include "eyecontact/core/observations.hpp"
 
 namespace eyecontact {
 
+// Paper Table 1: the moving head's pan range and top speed. No command leaves them, whatever
+// a config or a plan says.
+inline constexpr double kTable1PanMinRad = deg_to_rad(-159.0);
+inline constexpr double kTable1PanMaxRad = deg_to_rad(159.0);
+inline constexpr double kTable1MaxSpeedRadS = deg_to_rad(300.0);
+
 struct MotionPlanParams {
-  double pan_min_rad = deg_to_rad(-159.0);  // Table 1 (FsmParams has the same)
-  double pan_max_rad = deg_to_rad(159.0);
-  double max_speed_rad_s = deg_to_rad(300.0);
-  double arrive_tolerance_rad = deg_to_rad(1.0);
+  double pan_min_rad = kTable1PanMinRad;
+  double pan_max_rad = kTable1PanMaxRad;
+  double max_speed_rad_s = kTable1MaxSpeedRadS;
+  double arrive_tolerance_rad = BehaviourConfig{}.arrive_tolerance_rad;
+
+  static MotionPlanParams from_config(const Config& c);
+  bool operator==(const MotionPlanParams&) const = default;
 };
 
 class MotionPlanner {

@@ -15,23 +15,33 @@
 #include <cstdint>
 
 #include "eyecontact/behaviour/situation_recognizer.hpp"
+#include "eyecontact/core/config.hpp"
 #include "eyecontact/core/geometry.hpp"
 #include "eyecontact/core/record_sink.hpp"
 
 namespace eyecontact {
 
+// The SRM's parameters: defaults from the config (srm.*, frames.robot_head*), one mapping.
 struct SrmParams {
-  // Thresholds (SPEC table; config in degrees, converted here once).
-  double cfov_alpha_max_rad = deg_to_rad(10.0);   // CFOV:  |α| ≤ 10°
-  double npfov_alpha_max_rad = deg_to_rad(70.0);  // NPFOV: 10° < |α| ≤ 70°
-  double fpfov_alpha_max_rad = deg_to_rad(90.0);  // FPFOV: 70° < |α| ≤ 90°
-  double beta_max_rad = deg_to_rad(10.0);         // |β| ≤ 10° for CFOV, NPFOV, FPFOV
-  double ofov_theta_min_rad = deg_to_rad(90.0);   // OFOV:  90° < |θ| ≤ 180°
+  // Thresholds (SPEC table; config in degrees, converted once by the config reader).
+  double cfov_alpha_max_rad = SrmConfig{}.cfov_alpha_max_rad;    // CFOV:  |α| ≤ 10°
+  double npfov_alpha_max_rad = SrmConfig{}.npfov_alpha_max_rad;  // NPFOV: 10° < |α| ≤ 70°
+  double fpfov_alpha_max_rad = SrmConfig{}.fpfov_alpha_max_rad;  // FPFOV: 70° < |α| ≤ 90°
+  double beta_max_rad = SrmConfig{}.beta_max_rad;  // |β| ≤ 10° for CFOV, NPFOV, FPFOV
+  double ofov_theta_min_rad = SrmConfig{}.ofov_theta_min_rad;    // OFOV:  90° < |θ| ≤ 180°
   // Paper §4.2: "remains 30 frames in the same direction" (1 s at 30 Hz).
-  int debounce_frames = 30;
+  int debounce_frames = SrmConfig{}.debounce_frames;
   // The moving robot head's pan axis (frames.robot_head); its base never moves, so it is a
   // parameter, not an input.
-  Pose2 robot_head{1.5, 1.0, kPi};
+  Pose2 robot_head = FramesConfig{}.robot_head;
+  double robot_head_height_m = FramesConfig{}.robot_head_height_m;
+  // Observations older than this count as absent (head: not visible; body: no person).
+  double head_timeout_s = SrmConfig{}.head_timeout_s;
+  double body_timeout_s = SrmConfig{}.body_timeout_s;
+
+  static SrmParams from_config(const Config& c);
+  bool operator==(const SrmParams&) const = default;
+};
   double robot_head_height_m = 1.2;
   // Observations older than this count as absent (head: not visible; body: no person).
   double head_timeout_s = 0.5;

@@ -31,6 +31,7 @@ struct Pose2 {
   double y_m = 0.0;
   double yaw_rad = 0.0;
 
+  bool operator==(const Pose2&) const = default;
   Eigen::Vector2d position() const { return {x_m, y_m}; }
   Eigen::Isometry2d isometry() const {
     Eigen::Isometry2d t = Eigen::Isometry2d::Identity();

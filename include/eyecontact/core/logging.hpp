@@ -13,9 +13,29 @@
 namespace eyecontact::logging {
 
 // The module loggers; one concept, one name: the same words appear in config, logs and docs.
+// Each is used (a test greps the sources for every get() call).
 inline constexpr std::string_view kLoggers[] = {
-    "core", "loop", "record", "laser", "ptu", "camera", "body", "head",
-    "srm",  "fsm",  "eyes",   "speech", "sim", "control"};
+    "core", "loop", "record", "laser", "ptu", "camera", "head", "fdm",
+    "body", "srm",  "fsm",    "eyes",  "speech", "sim"};
+
+constexpr bool is_logger(std::string_view name) {
+  for (std::string_view l : kLoggers)
+    if (l == name) return true;
+  return false;
+}
+
+// A logger's name, checked when the program is compiled: get("fmd") does not build.
+class LoggerName {
+ public:
+  template <std::size_t N>
+  consteval LoggerName(const char (&name)[N]) : name_(name, N - 1) {  // NOLINT: implicit
+    if (!is_logger(name_)) throw "not one of logging::kLoggers";  // a compile error here
+  }
+  constexpr std::string_view view() const { return name_; }
+
+ private:
+  std::string_view name_;
+};
 
 struct Options {
   std::string levels = "info";  // config logging.level
@@ -28,7 +48,7 @@ void init(const Options& options);
 // Validates a level specification; returns an error message, or empty when it is fine.
 std::string check_levels(std::string_view spec);
 // The named logger (creates a synchronous stderr logger if init() has not run, for tests).
-std::shared_ptr<spdlog::logger> get(std::string_view name);
+std::shared_ptr<spdlog::logger> get(LoggerName name);
 // Flushes every logger and stops the background thread (end of process).
 void shutdown();
 

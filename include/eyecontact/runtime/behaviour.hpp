@@ -30,11 +30,6 @@ struct UtteranceResult;
 
 struct WorldSnapshot;
 
-// The FSM's, the SRM's and the planner's parameters from the config (degrees → radians done).
-FsmParams fsm_params_from(const Config& c);
-SrmParams srm_params_from(const Config& c);
-MotionPlanParams motion_params_from(const Config& c);
-
 struct BehaviourPorts {
   output::Speaker* speaker = nullptr;  // null: RT actions end on the FSM's action timeout
   output::EyeDisplay* eyes = nullptr;  // null: no eyes (BLINK still runs its duration)
@@ -64,6 +59,7 @@ class Behaviour {
 
   FsmParams params_;
   EyeContactFsm fsm_;
+  std::string_view said_state_;  // the operator log's last state (names are static strings)
   MotionPlanner planner_;
   Channels& channels_;
   RecordSink& records_;

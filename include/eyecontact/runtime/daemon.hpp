@@ -9,19 +9,10 @@
 #include <string>
 
 #include "eyecontact/core/config.hpp"
+#include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/sim/fault_plan.hpp"
 
 namespace eyecontact {
-
-// Exit codes (documented in the README and --help).
-enum ExitCode : int {
-  kExitOk = 0,
-  kExitUsage = 2,           // bad flag or flag value
-  kExitSoftware = 70,       // internal error
-  kExitCantCreate = 73,     // session folder or record cannot be created
-  kExitIoError = 74,        // the session ran but records were lost
-  kExitConfig = 78,         // config file invalid
-};
 
 struct DaemonOptions {
   std::optional<std::string> config_path;  // none: the embedded default (sim or robot)

@@ -90,8 +90,8 @@ struct ParticipantState {
 struct ParticipantParams {
   SimParticipantConfig behaviour;
   SimResponseConfig response;
-  Situation situation = Situation::NPFOV;  // the scripted painting group
-  std::uint64_t seed = 1;
+  Situation situation = SimConfig{}.situation;  // the scripted painting group (sim.situation)
+  std::uint64_t seed = SimConfig{}.seed;
 
   static ParticipantParams from_config(const Config& c);
   double probability(Action a, Situation fov) const;

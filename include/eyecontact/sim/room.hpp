@@ -50,23 +50,25 @@ struct Painting {
 };
 
 struct SimRoomParams {
-  Pose2 seat{1.2, 0.0, kPi};         // sim.person
-  double eye_height_m = 1.2;         // sim.participant.eye_height_m
-  double head_turn_max_rad = deg_to_rad(45.0);  // head relative to body; the body does the rest
-  Pose2 robot_head{0.79, 1.13, kPi};  // frames.robot_head: MR pan axis, yaw = pan zero
-  double robot_head_height_m = 1.2;
-  Pose2 static_head{0.79, -1.13, 0.0};  // sim.static_head (same height as MR)
-  Pose2 camera{0.1, 0.0, 0.0};       // frames.camera: person-facing camera
-  double camera_height_m = 1.2;
-  double camera_hfov_rad = deg_to_rad(60.0);   // vision.camera.hfov_deg
-  double lost_beyond_rad = deg_to_rad(90.0);   // sim.head_tracker.lost_beyond_deg
-  double painting_distance_m = 2.0;
-  double painting_height_m = 1.25;
+  // Defaults are the config's (core/config.hpp); from_config() is the one mapping.
+  Pose2 seat = SimConfig{}.person;                                    // sim.person
+  double eye_height_m = SimParticipantConfig{}.eye_height_m;          // sim.participant.*
+  double head_turn_max_rad = SimParticipantConfig{}.head_turn_max_rad;  // head vs body
+  Pose2 robot_head = FramesConfig{}.robot_head;  // frames.robot_head: MR pan axis, yaw = pan 0
+  double robot_head_height_m = FramesConfig{}.robot_head_height_m;
+  Pose2 static_head = SimConfig{}.static_head;   // sim.static_head (same height as MR)
+  Pose2 camera = FramesConfig{}.camera;          // frames.camera: person-facing camera
+  double camera_height_m = FramesConfig{}.camera_height_m;
+  double camera_hfov_rad = VisionCameraConfig{}.hfov_rad;            // vision.camera.hfov_deg
+  double lost_beyond_rad = SimHeadTrackerConfig{}.lost_beyond_rad;   // sim.head_tracker.*
+  double painting_distance_m = SimPaintingsConfig{}.distance_m;      // sim.paintings.*
+  double painting_height_m = SimPaintingsConfig{}.height_m;
   std::array<double, SimPaintingsConfig::kCount> painting_bearing_rad =
       SimPaintingsConfig{}.bearing_rad;
-  SrmParams srm;  // thresholds; robot_head is taken from above
+  SrmParams srm;  // the daemon's SRM thresholds (srm.*); robot_head is taken from above
 
   static SimRoomParams from_config(const Config& c);
+  bool operator==(const SimRoomParams&) const = default;
 };
 
 class SimRoom {

@@ -28,12 +28,14 @@
 namespace eyecontact::sim {
 
 struct HeadSensorParams {
-  double noise_rad = deg_to_rad(3.0);
-  double noise_correlation_s = 0.3;
-  double position_noise_m = 0.01;
-  std::uint64_t seed = 1;  // the session seed; the sensor uses its own stream
+  // Defaults are the config's (sim.head_tracker.*, sim.seed).
+  double noise_rad = SimHeadTrackerConfig{}.noise_rad;
+  double noise_correlation_s = SimHeadTrackerConfig{}.noise_correlation_s;
+  double position_noise_m = SimHeadTrackerConfig{}.position_noise_m;
+  std::uint64_t seed = SimConfig{}.seed;  // the session seed; the sensor uses its own stream
 
   static HeadSensorParams from_config(const Config& c);
+  bool operator==(const HeadSensorParams&) const = default;
 };
 
 class HeadSensor {
@@ -56,12 +58,14 @@ class HeadSensor {
 };
 
 struct FdmModelParams {
-  double hfov_rad = deg_to_rad(60.0);
-  double max_yaw_rad = deg_to_rad(15.0);
-  double max_pitch_rad = deg_to_rad(15.0);
-  Pose2 forehead_camera{0.0, 0.0, 0.0};  // relative to MR's pan frame (frames.forehead_camera)
+  // Defaults are the config's (vision.fdm.*, frames.forehead_camera).
+  double hfov_rad = FdmConfig{}.hfov_rad;
+  double max_yaw_rad = FdmConfig{}.max_yaw_rad;
+  double max_pitch_rad = FdmConfig{}.max_pitch_rad;
+  Pose2 forehead_camera = FramesConfig{}.forehead_camera;  // relative to MR's pan frame
 
   static FdmModelParams from_config(const Config& c);
+  bool operator==(const FdmModelParams&) const = default;
 };
 
 class FdmModel {
@@ -79,11 +83,12 @@ class FdmModel {
 };
 
 struct LaserSceneParams {
-  Pose2 laser{0.0, 0.0, 0.0};        // frames.laser
-  double shoulder_semi_axis_m = 0.23;  // body.shoulder_semi_axis_m
-  double depth_semi_axis_m = 0.12;     // body.depth_semi_axis_m
+  Pose2 laser = FramesConfig{}.laser;                               // frames.laser
+  double shoulder_semi_axis_m = BodyConfig{}.shoulder_semi_axis_m;  // body.* (the tracker's model)
+  double depth_semi_axis_m = BodyConfig{}.depth_semi_axis_m;
 
   static LaserSceneParams from_config(const Config& c);
+  bool operator==(const LaserSceneParams&) const = default;
 };
 
 // The participant's body ellipse in the laser frame: centre, a axis across the shoulders

@@ -1,30 +1,32 @@
 #pragma once
-// Parameters of the BTM (paper §4.2 "Body Tracing Module"). A plain struct with defaults; the
-// config loader fills it (keys listed in tracking/README of issue 4). Lengths in metres, angles in
+// Parameters of the BTM (paper §4.2 "Body Tracing Module"). Those the config sets (body.*,
+// frames.laser, sim.seed) take their defaults from core/config.hpp; the rest are the tracker's
+// own constants. Lengths in metres, angles in
 // radians, times in seconds; degrees appear only where config meets people.
 
 #include <cstdint>
 
+#include "eyecontact/core/config.hpp"
 #include "eyecontact/core/geometry.hpp"
 
 namespace eyecontact {
 
 struct BodyTrackerParams {
   // --- laser ------------------------------------------------------------------------------
-  Pose2 laser_pose;                 // the laser in the room frame (SPEC "Geometry")
+  Pose2 laser_pose = FramesConfig{}.laser;  // the laser in the room frame (frames.laser)
   int laser_steps_per_rev = 1024;   // URG-04LX ARES (docs/protocols.md A8); driver reads PP
   int laser_front_step = 384;       // URG-04LX AFRT (A8)
   double laser_min_range_m = 0.020;  // DMIN: smaller values are error codes (A8)
   double laser_max_range_m = 5.6;    // DMAX (A6)
-  double tracking_distance_m = 3.0;  // paper Table 1: "Tracking distance up to 3 meters"
+  double tracking_distance_m = BodyConfig{}.tracking_distance_m;  // Table 1: up to 3 m
 
   // --- body model (paper §4.2: the body is an ellipse seen at shoulder height) ----------------
-  double shoulder_semi_axis_m = 0.23;  // a: half shoulder width of an adult
-  double depth_semi_axis_m = 0.12;     // b: half chest depth (front-back), along θ
+  double shoulder_semi_axis_m = BodyConfig{}.shoulder_semi_axis_m;  // a: half shoulder width
+  double depth_semi_axis_m = BodyConfig{}.depth_semi_axis_m;  // b: half chest depth, along θ
   int evaluation_points = 36;          // points on the contour; the visible ones are evaluated
   // σ_d of α = exp(−d_max²/σ_d) (paper §4.2), in m². (3 cm)² keeps α ≈ 0.4 for the URG's ~1 cm
   // noise plus the 1 cm distance-image cell, and still separates a fit from a 5 cm miss.
-  double sigma_d_m2 = 0.03 * 0.03;
+  double sigma_d_m2 = BodyConfig{}.sigma_d_m * BodyConfig{}.sigma_d_m;
   // Not in the paper: an evaluation point whose ray returns this much nearer, from a point that
   // belongs to another track, is occluded by that person and skipped: a body walking behind
   // another one keeps its track. With fewer than 3 usable points d_max is at least
@@ -45,12 +47,12 @@ struct BodyTrackerParams {
   double image_half_size_m = 0.60;
 
   // --- particle filter ----------------------------------------------------------------------
-  int particles = 600;
+  int particles = BodyConfig{}.particles;
   double resample_ess_fraction = 0.5;   // systematic resampling when ESS < fraction·N
   double velocity_damping_tau_s = 3.0;  // a seated / slowly walking person: v decays to 0
   double accel_noise_m_s2 = 1.5;        // random acceleration (walking starts/stops)
   double angular_accel_noise_rad_s2 = deg_to_rad(120.0);
-  double max_turn_rate_rad_s = deg_to_rad(120.0);  // bounded turn rate: no 180° jumps
+  double max_turn_rate_rad_s = BodyConfig{}.max_turn_rate_rad_s;  // bounded: no 180° jumps
   double position_noise_m = 0.01;       // per step, on top of the velocity model
   double angle_noise_rad = deg_to_rad(1.0);
   double default_dt_s = 0.1;            // URG-04LX: 10 scans/s (A6) when stamps are missing
@@ -58,7 +60,7 @@ struct BodyTrackerParams {
   double birth_position_spread_m = 0.08;
 
   // --- track management ---------------------------------------------------------------------
-  int max_tracks = 2;                  // paper Table 1: two people
+  int max_tracks = BodyConfig{}.max_tracks;  // paper Table 1: two people
   double cluster_gap_m = 0.15;  // neighbours closer than this: one object (1 % noise at grazing incidence)
   int cluster_min_points = 4;
   double cluster_min_width_m = 0.08;   // a person's visible shoulder arc is 0.1..0.5 m wide
@@ -68,8 +70,8 @@ struct BodyTrackerParams {
   double cluster_edge_jump_m = 0.20;
   double explained_margin_m = 0.15;    // points within a + margin of a track belong to it
   double candidate_match_m = 0.30;
-  int birth_scans = 3;                 // consistent scans before a track is born
-  int death_misses = 10;               // 1 s at 10 Hz without a fitting contour
+  int birth_scans = BodyConfig{}.birth_scans;  // consistent scans before a track is born
+  int death_misses = BodyConfig{}.death_misses;  // 1 s at 10 Hz without a fitting contour
   double miss_alpha = 0.02;            // α of the estimate below which a scan is a miss
   double min_separation_m = 0.30;      // two bodies cannot overlap: exclusion between tracks
   double separation_sigma_m = 0.05;
@@ -79,7 +81,12 @@ struct BodyTrackerParams {
   // --- orientation (the ellipse cannot tell front from back) -----------------------------------
   double hint_min_confidence = 0.5;    // head-yaw hints below this are ignored
 
-  std::uint64_t seed = 1;
+  std::uint64_t seed = SimConfig{}.seed;  // sim.seed: same seed, same tracks
+
+  // The one mapping from the config (frames.laser, body.*, sim.seed); the daemon and
+  // `eyecontact track` both build their tracker with it.
+  static BodyTrackerParams from_config(const Config& c);
+  bool operator==(const BodyTrackerParams&) const = default;
 };
 
 }  // namespace eyecontact

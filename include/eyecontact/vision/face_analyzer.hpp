@@ -19,19 +19,20 @@
 namespace eyecontact::vision {
 
 struct AnalyzerOptions {
-  FaceDetectorKind detector = FaceDetectorKind::kBlazeFace;
-  LandmarkKind landmarks = LandmarkKind::kDlib68;
-  bool profile_fallback = true;
+  // Defaults are the config's (vision.*); head() and fdm() are the mappings.
+  FaceDetectorKind detector = VisionConfig{}.detector;
+  LandmarkKind landmarks = VisionConfig{}.landmarks;
+  bool profile_fallback = VisionConfig{}.profile_fallback;
   VisionModelsConfig models;
-  float score_threshold = 0.75f;
-  int min_face_px = 40;
-  double wide_yaw_rad = deg_to_rad(45.0);
+  float score_threshold = static_cast<float>(VisionConfig{}.score_threshold);
+  int min_face_px = VisionConfig{}.min_face_px;
+  double wide_yaw_rad = VisionConfig{}.wide_yaw_rad;
   double profile_yaw_rad = deg_to_rad(70.0);   // what a profile-cascade hit reports
-  double frontal_max_yaw_rad = deg_to_rad(15.0);
-  double frontal_max_pitch_rad = deg_to_rad(15.0);
+  double frontal_max_yaw_rad = FdmConfig{}.max_yaw_rad;
+  double frontal_max_pitch_rad = FdmConfig{}.max_pitch_rad;
   // dlib 68: average the fit with the fit on the mirrored face (Dlib68Landmarker;
   // vision.mirror_landmarks).
-  bool mirror_average = true;
+  bool mirror_average = VisionConfig{}.mirror_landmarks;
 
   // The head tracker's options, and the forehead camera's (its own detector and thresholds).
   static AnalyzerOptions head(const VisionConfig& v);

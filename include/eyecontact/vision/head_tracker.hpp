@@ -21,10 +21,11 @@ namespace eyecontact::vision {
 
 struct HeadTrackerOptions {
   AnalyzerOptions analyzer;
-  double roi_scale = 2.0;
-  int hold_frames = 3;
-  double filter_min_cutoff_hz = 1.5;
-  double filter_beta = 0.3;
+  // Defaults are the config's (vision.*); from_config() is the one mapping.
+  double roi_scale = VisionConfig{}.roi_scale;
+  int hold_frames = VisionConfig{}.hold_frames;
+  double filter_min_cutoff_hz = VisionConfig{}.filter_min_cutoff_hz;
+  double filter_beta = VisionConfig{}.filter_beta;
   Pose3 camera;  // the camera body frame in the room
 
   static HeadTrackerOptions from_config(const Config& c);

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/devices/ptu/emulator.hpp"
 #include "registry.hpp"
@@ -72,7 +73,7 @@ int run_emulate_ptu(const EmulatePtuFlags& f) {
     std::cout << "PTU-D46 emulator: stopping, removing " << emu.link_path() << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "eyecontact emulate ptu: " << e.what() << "\n";
-    return 1;
+    return eyecontact::kExitFailure;
   }
   return 0;
 }

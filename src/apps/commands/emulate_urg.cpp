@@ -10,6 +10,7 @@
 #include <iostream>
 #include <optional>
 
+#include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/devices/scip/urg_emulator.hpp"
 #include "registry.hpp"
@@ -44,7 +45,7 @@ int run_emulate_urg(const EmulateUrgOptions& o) {
       scene_cfg = scip::load_scene_file(o.scene_file);
     } catch (const std::exception& e) {
       std::cerr << "eyecontact emulate urg: " << e.what() << "\n";
-      return 1;
+      return eyecontact::kExitFailure;
     }
   }
   for (const std::string& text : o.ellipses) {
@@ -52,13 +53,13 @@ int run_emulate_urg(const EmulateUrgOptions& o) {
     const auto e = scip::parse_ellipse(text, &error);
     if (!e) {
       std::cerr << "eyecontact emulate urg: --ellipse " << error << "\n";
-      return 2;
+      return eyecontact::kExitUsage;
     }
     scene_cfg.ellipses.push_back(*e);
   }
   if (o.silence_after >= 0.0 && !(o.silence_for > 0.0)) {
     std::cerr << "eyecontact emulate urg: --silence-after needs --silence-for S > 0\n";
-    return 2;
+    return eyecontact::kExitUsage;
   }
   scene_cfg.range_noise_scale = o.noise;
   scene_cfg.noise_seed = o.seed;
@@ -90,7 +91,7 @@ int run_emulate_urg(const EmulateUrgOptions& o) {
     // Includes a link that a running emulator owns (PtyDevice): refused, named, left alone.
     std::cerr << "eyecontact emulate urg: cannot create the pty at " << o.link << ": " << e.what()
               << "\n";
-    return 1;
+    return eyecontact::kExitFailure;
   }
 
   std::cout << "URG-04LX emulator on " << o.link << " -> " << emulator->slave_path()

@@ -17,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/embedded_configs.hpp"
@@ -113,7 +114,7 @@ int run_window(const EyesOptions& o, const EyesConfig& e) {
   if (!EyeDisplay::display_available(p.display, &why) && o.video.empty()) {
     std::cerr << "eyecontact eyes: display " << p.display << " is not available (" << why
               << ") and no --video given\n";
-    return 1;
+    return eyecontact::kExitFailure;
   }
   SteadyClock clock;
   EyeDisplay display(p, clock);
@@ -148,20 +149,20 @@ int run_window(const EyesOptions& o, const EyesConfig& e) {
 
 int run_eyes(const EyesOptions& o) {
   const std::optional<Config> loaded = apps::load_tool_config(o.config);
-  if (!loaded) return 78;
+  if (!loaded) return eyecontact::kExitConfig;
   const Config& config = *loaded;
   const EyesConfig& e = config.output.eyes;
   if (o.png.empty() && o.strip.empty() && !o.window) {
     std::cerr << "eyecontact eyes: nothing to do: give --png, --strip or --window\n";
-    return 2;
+    return eyecontact::kExitUsage;
   }
   if (!o.png.empty()) {
     const EyeRenderer renderer(renderer_params(e));
     cv::Mat img;
     renderer.render(EyePose{deg_to_rad(o.pan_deg), deg_to_rad(o.tilt_deg), o.closure}, img);
-    if (!write_png(o.png, img)) return 1;
+    if (!write_png(o.png, img)) return eyecontact::kExitFailure;
   }
-  if (!o.strip.empty() && !write_png(o.strip, blink_strip(e))) return 1;
+  if (!o.strip.empty() && !write_png(o.strip, blink_strip(e))) return eyecontact::kExitFailure;
   if (o.window) return run_window(o, e);
   return 0;
 }

@@ -22,6 +22,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/embedded_configs.hpp"
 #include "eyecontact/core/geometry.hpp"
@@ -152,7 +153,7 @@ void bench(const HeadOptions& o, HeadTracker& tracker, const Config& config, con
 int run_head(const HeadOptions& o) {
   const std::string me = "eyecontact head";
   const std::optional<Config> loaded = apps::load_tool_config(o.config);
-  if (!loaded) return 78;
+  if (!loaded) return eyecontact::kExitConfig;
   const Config& config = *loaded;
   if (o.bench) cv::setNumThreads(1);
   std::unique_ptr<HeadTracker> tracker;
@@ -160,7 +161,7 @@ int run_head(const HeadOptions& o) {
     tracker = std::make_unique<HeadTracker>(HeadTrackerOptions::from_config(config));
   } catch (const ModelError& e) {
     std::cerr << me << ": " << e.what() << "\n";
-    return 79;
+    return eyecontact::kExitModel;
   }
   int status = 0;
   for (const std::string& in : o.inputs) {

@@ -19,6 +19,7 @@
 #include <opencv2/aruco.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/embedded_configs.hpp"
 #include "eyecontact/vision/head_tracker.hpp"
@@ -52,22 +53,22 @@ int run_head_truth(const TruthOptions& o) {
     if (name == o.dictionary) dict = id;
   if (dict < 0) {
     std::cerr << me << ": --dictionary: allowed 4x4_50, 4x4_100, 5x5_100, 6x6_250, aruco_original\n";
-    return 2;
+    return eyecontact::kExitUsage;
   }
   const std::optional<Config> loaded = apps::load_tool_config(o.config);
-  if (!loaded) return 78;
+  if (!loaded) return eyecontact::kExitConfig;
   const Config& config = *loaded;
   std::unique_ptr<HeadTracker> tracker;
   try {
     tracker = std::make_unique<HeadTracker>(HeadTrackerOptions::from_config(config));
   } catch (const ModelError& e) {
     std::cerr << me << ": " << e.what() << "\n";
-    return 79;
+    return eyecontact::kExitModel;
   }
   cv::VideoCapture cap(o.recording);
   if (!cap.isOpened()) {
     std::cerr << me << ": cannot open '" << o.recording << "'\n";
-    return 1;
+    return eyecontact::kExitFailure;
   }
   double fps = cap.get(cv::CAP_PROP_FPS);
   if (!(fps > 0.0 && fps < 1000.0)) fps = config.vision.camera.fps;
@@ -76,7 +77,7 @@ int run_head_truth(const TruthOptions& o) {
     csv.open(o.csv);
     if (!csv) {
       std::cerr << me << ": cannot write '" << o.csv << "'\n";
-      return 1;
+      return eyecontact::kExitFailure;
     }
     csv << "frame,t_s,marker,calibrating,true_yaw_deg,true_pitch_deg,true_roll_deg,visible,"
            "quality,yaw_deg,pitch_deg,roll_deg\n";
@@ -110,7 +111,7 @@ int run_head_truth(const TruthOptions& o) {
   if (!eval.calibrated()) {
     std::cerr << me << ": " << n << " frames; marker " << o.marker_id << " was seen in fewer than "
               << o.calibration_frames << " frames, so the mounting offset is not calibrated\n";
-    return 1;
+    return eyecontact::kExitFailure;
   }
   std::cout << fmt::format("{}: {} frames, {} without the marker, {} beyond 90° yaw\n", o.recording,
                            n, eval.frames_without_marker(), eval.beyond_90());

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/devices/scip/urg_driver.hpp"
 #include "eyecontact/devices/serial/link.hpp"
@@ -57,7 +58,7 @@ int run_probe_laser(const ProbeLaserOptions& o) {
   using namespace eyecontact;
   if (o.port.empty() == o.tcp.empty()) {
     std::cerr << "eyecontact probe laser: give exactly one of --port PATH or --tcp HOST:PORT\n";
-    return 2;
+    return eyecontact::kExitUsage;
   }
   std::unique_ptr<serial::Link> link;
   std::string where;
@@ -71,7 +72,7 @@ int run_probe_laser(const ProbeLaserOptions& o) {
     if (colon == std::string::npos || colon == 0 || r.ec != std::errc{} || r.ptr != e ||
         port == 0 || port > 65535) {
       std::cerr << "eyecontact probe laser: --tcp wants HOST:PORT, got '" << o.tcp << "'\n";
-      return 2;
+      return eyecontact::kExitUsage;
     }
     link = serial::make_tcp_link(o.tcp.substr(0, colon), static_cast<unsigned short>(port));
     where = o.tcp;
@@ -93,11 +94,11 @@ int run_probe_laser(const ProbeLaserOptions& o) {
       // One owner per port: a probe never talks through a port a daemon is using.
       std::cerr << "eyecontact probe laser: " << driver.last_error()
                 << "; not probing a port that another program uses\n";
-      return 1;
+      return eyecontact::kExitFailure;
     }
     std::cerr << "eyecontact probe laser: no URG-04LX on " << where << ": " << driver.last_error()
               << "\n";
-    return 1;
+    return eyecontact::kExitFailure;
   }
   const auto pp = driver.params();
   const auto vv = driver.version().value_or(scip::VersionInfo{});
@@ -119,7 +120,7 @@ int run_probe_laser(const ProbeLaserOptions& o) {
       std::cerr << "eyecontact probe laser: " << where << ": no scan within " << o.timeout_s
                 << " s (" << (driver.last_error().empty() ? "timeout" : driver.last_error())
                 << ")\n";
-      return 1;
+      return eyecontact::kExitFailure;
     }
     const auto* first = scan.ranges_mm.data();
     if (o.json) {

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/geometry.hpp"
 #include "eyecontact/devices/ptu/driver.hpp"
@@ -49,7 +50,7 @@ int run_probe_ptu(const ProbePtuFlags& f) {
       std::cout << j.dump() << std::endl;
     }
     std::cerr << "eyecontact probe ptu: " << message << "\n";
-    return 1;
+    return eyecontact::kExitFailure;
   };
   if (!driver.start()) {
     // One owner per port: a probe never talks through a port a daemon is using.

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/embedded_configs.hpp"
@@ -32,7 +33,7 @@ struct SayOptions {
 int run_say(const SayOptions& o) {
   using namespace eyecontact;
   const std::optional<Config> loaded = apps::load_tool_config(o.config);
-  if (!loaded) return 78;
+  if (!loaded) return eyecontact::kExitConfig;
   const Config& config = *loaded;
   const SpeechConfig& s = config.output.speech;
   const std::string text = o.text.empty() ? s.text : o.text;
@@ -45,7 +46,7 @@ int run_say(const SayOptions& o) {
   if (std::string why = output::synthesize_speech(text, voice, rate_wpm, samples, rate_hz);
       !why.empty()) {
     std::cerr << "eyecontact say: " << why << "\n";
-    return 1;
+    return eyecontact::kExitFailure;
   }
   const double synth_ms = to_seconds(clock.now() - t0) * 1e3;
   std::cout << fmt::format("\"{}\": {:.3f} s, {} samples at {} Hz ({}, {} wpm), synthesised in "

@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/service_network.hpp"
 #include "registry.hpp"
 #include "tool_config.hpp"
@@ -50,7 +51,7 @@ std::vector<std::string> resolve(const std::string& host, std::string& error) {
 
 int run_service_network(const ServiceNetworkOptions& o) {
   const auto config = eyecontact::apps::load_tool_config(o.config);
-  if (!config) return 78;
+  if (!config) return eyecontact::kExitConfig;
   std::vector<eyecontact::ResolvedEndpoint> resolved;
   int failures = 0;
   for (eyecontact::NetworkEndpoint& e : eyecontact::network_endpoints(*config)) {
@@ -80,7 +81,7 @@ int run_service_network(const ServiceNetworkOptions& o) {
     r.endpoint = std::move(e);
     resolved.push_back(std::move(r));
   }
-  if (failures > 0) return 1;
+  if (failures > 0) return eyecontact::kExitFailure;
   const std::string source = o.config.empty() ? std::string("the built-in robot config") : o.config;
   const std::string text = eyecontact::render_network_dropin(resolved, source);
   if (o.output.empty()) {
@@ -91,7 +92,7 @@ int run_service_network(const ServiceNetworkOptions& o) {
   out << text;
   if (!out.flush()) {
     std::cerr << "eyecontact service-network: cannot write " << o.output << "\n";
-    return 1;
+    return eyecontact::kExitFailure;
   }
   return 0;
 }

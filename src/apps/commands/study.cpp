@@ -121,11 +121,11 @@ extern "C" void study_on_interrupt(int) { g_interrupted = 1; }
   if (o.duration_s > 0.0) d.duration_s = o.duration_s;
   d.capture = o.capture;
   d.log_levels = "warn";
-  int code = 70;
+  int code = eyecontact::kExitSoftware;
   try {
     code = eyecontact::run_daemon(d);
   } catch (...) {
-    code = 70;
+    code = eyecontact::kExitSoftware;
   }
   std::fflush(nullptr);
   ::_exit(code);
@@ -189,12 +189,12 @@ int run_study(StudyOptions o) {
   fs::create_directories(o.out, ec);
   if (ec) {
     std::cerr << "eyecontact study: cannot create " << o.out << ": " << ec.message() << "\n";
-    return 73;
+    return eyecontact::kExitCantCreate;
   }
   if (fs::exists(fs::path(o.out) / "study.json")) {
     std::cerr << "eyecontact study: " << o.out
               << " holds a study already (study.json); choose another --out\n";
-    return 73;
+    return eyecontact::kExitCantCreate;
   }
   // The config is checked once here, so that a bad file is one message, not N×4.
   try {
@@ -204,7 +204,7 @@ int run_study(StudyOptions o) {
     (void)effective_config(probe);
   } catch (const ConfigError& e) {
     std::cerr << "eyecontact study: invalid configuration:\n" << e.what() << "\n";
-    return 78;
+    return eyecontact::kExitConfig;
   }
   std::vector<Session> sessions = design(o);
   write_manifest(o, sessions, false, 0.0);

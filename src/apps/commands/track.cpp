@@ -1,8 +1,10 @@
 // `eyecontact track CAPTURE [--config FILE] [--json] [--seed N]`: runs the body tracker (BTM,
 // EllipseBodyTracker) offline over a raw laser capture — the bytes a URG-04LX sends while
 // streaming MD/MS scans, exactly as on the wire — and prints the tracked bodies of every scan in
-// the room frame (laser pose = the config's frames.laser). The capture may start anywhere (mid
-// block); the SCIP parser resynchronises and damaged blocks are counted, never fatal.
+// the room frame. The tracker is the daemon's: BodyTrackerParams::from_config of the same config
+// (frames.laser, body.*, sim.seed), so a replay of a session's laser.scip with its config.yaml
+// gives the session's body records. The capture may start anywhere (mid block); the SCIP parser
+// resynchronises and damaged blocks are counted, never fatal.
 // Exit 0 ok, 1 the capture cannot be read, 2 bad flags, 78 a config error.
 
 #include <cerrno>
@@ -13,6 +15,7 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <set>
 #include <span>
 #include <string>
@@ -21,6 +24,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/embedded_configs.hpp"
 #include "eyecontact/core/geometry.hpp"
@@ -37,7 +41,7 @@ struct TrackOptions {
   std::string capture;
   std::string config;
   bool json = false;
-  std::uint64_t seed = 1;
+  std::optional<std::uint64_t> seed;  // default: the config's sim.seed, as the daemon
 };
 
 // The sensor's 24-bit millisecond clock (A7) made monotonic: forward steps are taken modulo
@@ -113,18 +117,18 @@ int run_track(const TrackOptions& o) {
   const std::string me = "eyecontact track";
 
   const std::optional<Config> loaded = apps::load_tool_config(o.config);
-  if (!loaded) return 78;
+  if (!loaded) return eyecontact::kExitConfig;
   const Config& config = *loaded;
 
   std::unique_ptr<std::FILE, FileCloser> file(std::fopen(o.capture.c_str(), "rb"));
   if (!file) {
     std::cerr << me << ": cannot open '" << o.capture << "': " << std::strerror(errno) << "\n";
-    return 1;
+    return eyecontact::kExitFailure;
   }
 
-  BodyTrackerParams params;
-  params.laser_pose = config.frames.laser;
-  params.seed = o.seed;
+  // The daemon's tracker, exactly: the same mapping from the same config.
+  BodyTrackerParams params = BodyTrackerParams::from_config(config);
+  if (o.seed) params.seed = *o.seed;
   EllipseBodyTracker tracker(params);
 
   scip::ReplyParser parser;
@@ -175,7 +179,7 @@ int run_track(const TrackOptions& o) {
         std::cout.flush();
         std::cerr << me << ": cannot read '" << o.capture << "': " << std::strerror(errno)
                   << "\n";
-        return 1;
+        return eyecontact::kExitFailure;
       }
       break;  // end of file
     }
@@ -203,13 +207,15 @@ EYECONTACT_COMMAND(add_track) {
                   "raw capture: the bytes the URG-04LX sent while streaming MD/MS scans")
       ->required();
   cmd->add_option("--config", o.config,
-                  "YAML config (frames.laser = the laser pose in the room frame); default: the "
-                  "embedded robot config");
+                  "YAML config: frames.laser (the laser pose in the room frame) and body.* "
+                  "shape the tracker as in the daemon; a session's config.yaml replays it. "
+                  "Default: the embedded robot config");
   cmd->add_flag("--json", o.json,
                 "one JSON object per scan: {timestamp_ms, bodies: [{id, x, y, theta_deg, "
                 "distance, confidence}]}");
-  cmd->add_option("--seed", o.seed, "seed of the particle filters (same seed, same output)")
-      ->capture_default_str();
+  cmd->add_option("--seed", o.seed,
+                  "seed of the particle filters (default: the config's sim.seed, as the daemon; "
+                  "same seed, same output)");
   cmd->footer(
       "\nThe capture may start mid-block; damaged blocks and garbage are skipped and counted in "
       "a summary line on stderr. timestamp_ms is the sensor's 24-bit clock, unwrapped (monotonic "

@@ -5,7 +5,8 @@ eyecontact_test(test_sim
     ${CMAKE_CURRENT_SOURCE_DIR}/test_participant.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_sensors.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_fault_plan.cpp
-  DEPENDS eyecontact::sim
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_params.cpp
+  DEPENDS eyecontact::sim eyecontact::tracking
   TIMEOUT 300)
 
 # Its own binary: it replaces the global operator new.
