@@ -3,7 +3,8 @@ project(eyecontact VERSION 0.1.0 LANGUAGES CXX)
 
 # eyecontact: a real-time daemon that makes eye contact with a person proactively.
 # One library per module; folders under src/ and include/eyecontact/ mirror them.
-# Floors run one way: core <- devices, tracking, vision, output <- behaviour <- sim, runtime <- apps.
+# Floors run one way: core <- devices, tracking, vision, output <- behaviour <- runtime <- sim <-
+# apps. The runtime knows the robot only; the simulated lab (sim) plugs in behind its Rig seam.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -14,6 +15,13 @@ option(EYECONTACT_WERROR "Treat compiler warnings as errors" OFF)
 option(EYECONTACT_TESTS "Build the tests" ON)
 option(EYECONTACT_BENCH "Build the benchmarks" ON)
 option(EYECONTACT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+# OFF: a robot-only eyecontactd (no --sim, no virtual participant, no emulators linked) and
+# nothing else: no operator tool, tests or benchmarks (they use the simulation).
+option(EYECONTACT_SIM "Build the simulated lab (eyecontactd --sim, the operator tool, the tests)" ON)
+if(NOT EYECONTACT_SIM)
+  set(EYECONTACT_TESTS OFF)
+  set(EYECONTACT_BENCH OFF)
+endif()
 set(EYECONTACT_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
 
 find_package(Threads REQUIRED)
@@ -70,7 +78,10 @@ endif()
 # model when tools/fetch-models has fetched it. `cpack` (or `cmake --build … --target package`)
 # makes the DEB from the same rules (cmake/Packaging.cmake).
 include(GNUInstallDirs)
-install(TARGETS eyecontactd eyecontact RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS eyecontactd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET eyecontact)
+  install(TARGETS eyecontact RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/tools/eyecontact-review)
   install(PROGRAMS tools/eyecontact-review DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

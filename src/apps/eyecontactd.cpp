@@ -1,4 +1,5 @@
-// eyecontactd: the eye-contact daemon. Parses the command line and hands over to run_daemon().
+// eyecontactd: the eye-contact daemon. Parses the command line and hands over to
+// apps::run_daemon() (launch.hpp), which picks the rig.
 
 #include <CLI/CLI.hpp>
 
@@ -10,17 +11,25 @@
 #include "eyecontact/core/logging.hpp"
 #include "eyecontact/core/version.hpp"
 #include "eyecontact/runtime/daemon.hpp"
-#include "eyecontact/sim/fault_plan.hpp"
 #include "cli_support.hpp"
+#include "launch.hpp"
+#if EYECONTACT_SIM
+#include "eyecontact/sim/fault_plan.hpp"
+#endif
 
 namespace {
 
 std::string identifier_check(const std::string& s) { return eyecontact::check_identifier(s); }
 std::string port_check(const std::string& s) { return eyecontact::check_device_port(s); }
 std::string sim_fault_check(const std::string& s) {
+#if EYECONTACT_SIM
   std::string error;
   if (!eyecontact::sim::parse_planned_fault(s, &error)) return error;
   return {};
+#else
+  (void)s;
+  return "this eyecontactd is built for the robot only (EYECONTACT_SIM=OFF)";
+#endif
 }
 std::string camera_check(const std::string& s) {
   if (s.empty()) return "must not be empty";
@@ -148,20 +157,21 @@ int main(int argc, char** argv) {
   if (app.count("--ptu-port")) o.ptu_port = ptu_port;
   if (app.count("--camera")) o.camera = camera;
   if (app.count("--head-udp")) o.head_udp_port = head_udp;
+#if EYECONTACT_SIM
   {
     std::vector<eyecontact::sim::PlannedFault> faults;
-    for (const std::string& f : sim_faults) faults.push_back(*eyecontact::sim::parse_planned_fault(f, nullptr));
+    for (const std::string& f : sim_faults)
+      faults.push_back(*eyecontact::sim::parse_planned_fault(f, nullptr));
     std::string error;
-    auto plan = eyecontact::sim::make_fault_plan(std::move(faults), &error);
-    if (!plan) {
+    if (!eyecontact::sim::make_fault_plan(std::move(faults), &error)) {
       std::cerr << "eyecontactd: --sim-fault: " << error << "\n" << app.help() << "\n";
       return eyecontact::kExitUsage;
     }
-    o.sim_faults = std::move(*plan);
   }
+#endif
 
   try {
-    return eyecontact::run_daemon(o);
+    return eyecontact::apps::run_daemon(o, sim_faults);
   } catch (const std::exception& e) {
     std::cerr << "eyecontactd: internal error: " << e.what() << "\n";
     return eyecontact::kExitSoftware;

@@ -21,15 +21,14 @@
 #include "eyecontact/output/speaker.hpp"
 #include "eyecontact/runtime/behaviour.hpp"
 #include "eyecontact/runtime/daemon_tick.hpp"
-#include "eyecontact/runtime/devices.hpp"
+#include "eyecontact/runtime/rig.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
 #include "eyecontact/runtime/realtime.hpp"
 #include "eyecontact/runtime/session.hpp"
-#include "eyecontact/runtime/sim_world.hpp"
 #include "eyecontact/runtime/signals.hpp"
 #include "eyecontact/runtime/systemd_notify.hpp"
 #include "eyecontact/runtime/tick_loop.hpp"
-#include "eyecontact/vision/camera_sources.hpp"
+#include "eyecontact/tracking/ellipse_body_tracker.hpp"
 
 namespace eyecontact {
 
@@ -156,7 +155,7 @@ void add_ptu_fields(Record& r, const ptu::PtuDriver* driver) {
 
 }  // namespace
 
-int run_daemon(const DaemonOptions& o) {
+std::variant<SessionSetup, int> prepare_session(const DaemonOptions& o) {
   // Signals first: a SIGTERM during start-up ends the session cleanly (the loop checks the flag
   // before its first tick), it never kills the process half-way through writing its folder.
   install_stop_signals();
@@ -233,45 +232,42 @@ int run_daemon(const DaemonOptions& o) {
     }
   }
 
+  SessionSetup setup;
+  setup.config = std::move(cfg);
+  setup.source = std::move(source);
+  setup.config_sha = config_sha;
+  setup.method = *method;
+  setup.id = std::move(session_id);
+  setup.folder = std::move(folder);
+  setup.wall_start = wall_start;
+  return setup;
+}
+
+int refuse_devices(const std::string& why) {
+  logging::get("core")->critical("cannot set up the devices: {}", why);
+  logging::shutdown();
+  std::cerr << "eyecontactd: cannot set up the devices: " << why << "\n";
+  return kExitCantCreate;
+}
+
+int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
+  const Config& cfg = setup.config;
+  const std::string& session_id = setup.id;
+  const fs::path& folder = setup.folder;
+  const std::string& source = setup.source;
+  const std::string& config_sha = setup.config_sha;
+  const Nanos wall_start = setup.wall_start;
+  auto log = logging::get("core");
   // OpenCV's own thread pool stays off: vision runs on the camera-capture and FDM threads only,
   // so no pool of TBB workers competes with the 30 Hz loop for the robot PC's cores, the CPU
   // figures are per thread, and ThreadSanitizer sees every hand-off (it cannot see TBB's).
   cv::setNumThreads(1);
 
-  // Vision models (dlib's 68-point predictor, 100 MB, 0.6–0.9 s) load before the session clock
-  // starts; the Devices made in step 4 then find them in memory (≈40 ms instead of ≈1 s).
-  std::shared_ptr<const void> vision_models;
-  if (!o.sim) {
-    try {
-      vision_models = vision::preload_models(cfg);
-    } catch (const std::exception& e) {
-      log->critical("cannot set up the devices: {}", e.what());
-      logging::shutdown();
-      std::cerr << "eyecontactd: cannot set up the devices: " << e.what() << "\n";
-      return kExitCantCreate;
-    }
-  }
-
-  // 4. Clocks, the devices (the PTU brought up, so that session_start can say what it can do),
-  // the experiment record.
-  const bool fast = o.sim && o.fast;
-  SteadyClock steady;
-  VirtualClock virtual_clock;
-  Clock& session_clock = fast ? static_cast<Clock&>(virtual_clock) : steady;
-  // Devices run on the steady clock: serial lines and emulators live in real time. In the fast
-  // lockstep simulation the same drivers talk to the device models in-process, on device clocks
-  // that follow the virtual session clock.
-  std::unique_ptr<Devices> devices;
-  try {
-    devices = fast ? std::make_unique<Devices>(cfg, o.sim, folder, virtual_clock, true)
-                   : std::make_unique<Devices>(cfg, o.sim, folder, steady);
-  } catch (const std::exception& e) {
-    log->critical("cannot set up the devices: {}", e.what());
-    logging::shutdown();
-    std::cerr << "eyecontactd: cannot set up the devices: " << e.what() << "\n";
-    return kExitCantCreate;
-  }
-  devices->bring_up_ptu(kPtuBringUpBudget);
+  // 4. The session clock (the rig's), the PTU brought up (so that session_start can say what it
+  // can do), the experiment record.
+  Clock& session_clock = *mode.session_clock;
+  SteadyClock steady;  // speech and the eyes pace themselves in real time
+  rig.bring_up_ptu(kPtuBringUpBudget);
   const Nanos origin = session_clock.now();
   std::unique_ptr<RecordWriter> records;
   try {
@@ -279,7 +275,7 @@ int run_daemon(const DaemonOptions& o) {
         RecordWriter::Options{(folder / "events.jsonl").string(),
                               static_cast<std::size_t>(cfg.record.queue_capacity),
                               from_seconds(cfg.record.fsync_interval_s),
-                              std::chrono::milliseconds(200), /*wait_when_full=*/fast},
+                              std::chrono::milliseconds(200), /*wait_when_full=*/mode.record_waits_when_full},
         session_clock, origin);
   } catch (const RecordError& e) {
     std::cerr << "eyecontactd: " << e.what() << "\n";
@@ -292,10 +288,10 @@ int run_daemon(const DaemonOptions& o) {
   info.id = session_id;
   info.participant = cfg.session.participant;
   info.condition = cfg.session.condition;
-  info.sim = o.sim;
-  info.fast = fast;
+  info.sim = mode.simulated;
+  info.fast = mode.lockstep;
   info.seed = cfg.sim.seed;
-  if (o.sim) info.situation = cfg.sim.situation;
+  if (mode.simulated) info.situation = cfg.sim.situation;
   info.duration = from_seconds(cfg.session.duration_s);
   info.observe = from_seconds(cfg.session.observe_s);
 
@@ -311,29 +307,31 @@ int run_daemon(const DaemonOptions& o) {
     if (info.situation) r.field("situation", to_string(*info.situation));
     else r.null_field("situation");
     r.field("fast", info.fast);
-    // A fast session is a pure function of its config and seed: its record carries no wall time
-    // (byte-identical reruns); the date is in config.yaml's header and the operator log.
-    if (fast) r.null_field("wall_time_utc");
-    else r.field("wall_time_utc", utc_stamp(wall_start, "%Y-%m-%dT%H:%M:%SZ"));
+    // A lockstep session is a pure function of its config and seed: its record carries no wall
+    // time (byte-identical reruns); the date is in config.yaml's header and the operator log.
+    if (mode.wall_time_in_record) r.field("wall_time_utc", utc_stamp(wall_start, "%Y-%m-%dT%H:%M:%SZ"));
+    else r.null_field("wall_time_utc");
     r.field("rate_hz", cfg.loop.rate_hz)
         .field("duration_s", cfg.session.duration_s)
         .field("observe_s", cfg.session.observe_s)
         .field("config_source", source);
-    // The vision models this session loads (keys under vision.models): only those the person
-    // camera's head tracker and the FDM use; none with --sim or without either.
+    // The vision models this session loaded (keys under vision.models): only those the person
+    // camera's head tracker and the FDM use; none in a simulated lab or without either.
     r.begin_array("vision_models");
-    if (!o.sim)
-      for (const std::string& m : vision::models_in_use(cfg)) r.element(m);
+    for (const std::string& m : rig.vision_models()) r.element(m);
     r.end_array();
-    add_ptu_fields(r, devices->ptu_driver());
+    add_ptu_fields(r, rig.ptu_driver());
     records->submit(r);
   }
 
   // 5. Threads.
-  // SRM (its own thread), speech and eyes (their own threads; not in fast lockstep, where
-  // speech is synthesised in the loop and the eyes are off).
+  // The body tracker (the particle-filter stage's) and the SRM (its own stage) are the
+  // session's; the rig gives the laser, the head input and the PTU. Speech and eyes have their
+  // own threads (in lockstep speech is synthesised in the loop and the eyes are off).
+  EllipseBodyTracker tracker(BodyTrackerParams::from_config(cfg));
   Srm srm(SrmParams::from_config(cfg));
-  Components components = devices ? devices->components() : Components{};
+  Components components = rig.components();
+  components.body_tracker = &tracker;
   components.srm = &srm;
   std::unique_ptr<output::Speaker> speaker;
   std::unique_ptr<output::EyeDisplay> eyes;
@@ -342,9 +340,9 @@ int run_daemon(const DaemonOptions& o) {
     sp.wav_dir = folder.string();
     sp.voice = cfg.output.speech.voice;
     sp.rate_wpm = cfg.output.speech.rate_wpm;
-    sp.playback = cfg.output.speech.playback && !fast;
+    sp.playback = cfg.output.speech.playback && mode.speech_in_real_time;
     sp.device = cfg.output.speech.device;
-    sp.pace_without_playback = !fast;
+    sp.pace_without_playback = mode.speech_in_real_time;
     speaker = std::make_unique<output::Speaker>(sp, steady);
     speaker->start();
   } catch (const std::exception& e) {
@@ -354,7 +352,7 @@ int run_daemon(const DaemonOptions& o) {
     std::cerr << "eyecontactd: output.speech: " << e.what() << "\n";
     return kExitConfig;
   }
-  if (!fast) {
+  if (mode.eyes) {
     output::EyeDisplayParams ep;
     ep.renderer.width_px = cfg.output.eyes.width_px;
     ep.renderer.height_px = cfg.output.eyes.height_px;
@@ -370,26 +368,24 @@ int run_daemon(const DaemonOptions& o) {
   }
   Pipeline pipeline(cfg.queues, components, session_clock, records.get(), origin,
                     from_seconds(1.0 / cfg.loop.rate_hz));
-  if (devices && devices->sim_world())
-    devices->sim_world()->attach(pipeline.channels().robot, pipeline.channels().gaze,
-                                 records.get(), origin);
-  devices->attach_gaze(pipeline.channels().gaze);  // the robot's FDM; no-op with --sim
-  if (!fast) pipeline.start_threads();
+  rig.attach(pipeline.channels(), records.get(), origin);  // the FDM or the virtual participant
+  if (!mode.lockstep) pipeline.start_threads();
   log->info("session {} ({}, {}{}), folder {}", session_id, to_string(info.condition),
-            o.sim ? "simulation" : "robot", fast ? ", fast lockstep" : "", folder.string());
-  log->info("devices: {}", devices->describe());
+            mode.simulated ? "simulation" : "robot", mode.lockstep ? ", fast lockstep" : "",
+            folder.string());
+  log->info("devices: {}, body tracker on", rig.describe());
   {
     std::string models;
-    for (const std::string& m : devices->vision_models())
+    for (const std::string& m : rig.vision_models())
       models += fmt::format("{}{}", models.empty() ? "" : ", ", m);
     log->info("vision models: {}", models.empty() ? std::string("none") : models);
   }
 
   // 6. Real time for the loop thread (after the workers are started: they must not inherit it).
-  // Not in fast lockstep: it runs as fast as it can, often several at once (the study runner).
-  const RealtimeResult rt = fast ? RealtimeResult{}
-                                 : request_realtime(cfg.loop.realtime_priority,
-                                                    cfg.loop.lock_memory);
+  // Not in lockstep: it runs as fast as it can, often several at once (the study runner).
+  const RealtimeResult rt = mode.realtime_requests
+                                ? request_realtime(cfg.loop.realtime_priority, cfg.loop.lock_memory)
+                                : RealtimeResult{};
   warn_realtime_refusals(rt, cfg.loop.realtime_priority);
   if (rt.memlock_granted)
     log->info("memory locked{}", rt.memlock_on_fault
@@ -401,17 +397,16 @@ int run_daemon(const DaemonOptions& o) {
   TickLoop loop(session_clock, {from_seconds(1.0 / cfg.loop.rate_hz),
                                 from_seconds(cfg.loop.overrun_warn_interval_s)});
   Session session(info, pipeline.channels(), *records, origin);
-  Behaviour behaviour(cfg, *method, pipeline.channels(), *records,
-                      BehaviourPorts{speaker.get(), eyes.get(), fast}, origin);
+  Behaviour behaviour(cfg, setup.method, pipeline.channels(), *records,
+                      BehaviourPorts{speaker.get(), eyes.get(), mode.lockstep}, origin);
   session.attach(&behaviour);
-  if (devices) {
+  {
     FaultMonitorParams fp;
     fp.settle_s = cfg.behaviour.fault_settle_s;
-    session.watch(devices->health(), fp);
-    devices->inject_faults(o.sim_faults, session_clock, origin, records.get());
+    session.watch(rig.health(), fp);
   }
   SystemdNotifier notifier;
-  DaemonTick body(session, pipeline, loop, notifier, *records, fast);
+  DaemonTick body(session, pipeline, loop, notifier, *records, mode.lockstep);
   notifier.ready();
   int exit_code = kExitOk;
   std::string reason = "duration";
@@ -425,28 +420,14 @@ int run_daemon(const DaemonOptions& o) {
   }
   notifier.stopping();
   const Nanos end = session_clock.now();
-  if (devices) devices->stop_faults();  // the emulated devices come back before shutdown
+  rig.end_faults();  // simulated devices come back before the shutdown
 
   // 8. Orderly shutdown: the head goes home, threads stop, then the closing record, the writer.
-  if (fast) {
-    // Lockstep: the PTU stage sends the home command on one more step at the end time.
-    PtuCommand home;
-    home.kind = PtuCommand::Kind::kHome;
-    if (pipeline.channels().ptu_commands.try_push(home)) pipeline.step_all(end);
-  } else if (pipeline.threaded()) {
-    PtuCommand home;
-    home.kind = PtuCommand::Kind::kHome;
-    if (pipeline.channels().ptu_commands.try_push(home)) {
-      pipeline.channels().ptu_bell.ring();
-      // Give the PTU thread a moment to send it (it is one short line).
-      for (int i = 0; i < 20 && pipeline.channels().ptu_commands.size_approx() > 0; ++i)
-        steady.sleep_until(steady.now() + 10ms);
-    }
-  }
+  pipeline.send_home(end, steady);
   pipeline.stop_threads();
   if (eyes) eyes->stop();
   if (speaker) speaker->stop();
-  devices.reset();  // drivers close their links (QT to the laser), emulators go away
+  rig.stop();  // drivers close their links (QT to the laser); a simulated lab's emulators go away
   const LoopStats& ls = loop.stats();
   const Channels& ch = pipeline.channels();
   {

@@ -342,4 +342,18 @@ void Pipeline::step_all(Nanos now) {
   for (auto& s : stages_) s->step(now);
 }
 
+void Pipeline::send_home(Nanos now, Clock& steady) {
+  PtuCommand home;
+  home.kind = PtuCommand::Kind::kHome;
+  if (!channels_.ptu_commands.try_push(home)) return;
+  if (!threaded_) {
+    step_all(now);
+    return;
+  }
+  channels_.ptu_bell.ring();
+  // It is one short line.
+  for (int i = 0; i < 20 && channels_.ptu_commands.size_approx() > 0; ++i)
+    steady.sleep_until(steady.now() + std::chrono::milliseconds(10));
+}
+
 }  // namespace eyecontact

@@ -1,6 +1,10 @@
-# sim: the virtual room and participant that feed the device emulators (issue 7). Deterministic
-# library classes; the daemon's threads, devices and clocks wire them (runtime).
-# behaviour for the SRM's rules and the action names (one concept, one name).
+# sim: the simulated lab. The virtual room, participant and sensors (deterministic classes), the
+# world that steps them for a session (SimWorld), the planned device faults, and the two rigs
+# that put the robot's drivers on emulated devices: EmulatedRig (ptys, real time) and
+# LockstepRig (in-process models, virtual clock). behaviour for the SRM's rules and the action
+# names (one concept, one name); runtime for the Rig seam.
 eyecontact_module(sim
-  SOURCES room.cpp participant.cpp sensors.cpp fault_plan.cpp
-  DEPENDS eyecontact::core eyecontact::devices eyecontact::behaviour)
+  SOURCES room.cpp participant.cpp sensors.cpp fault_plan.cpp lab.cpp sim_world.cpp
+          fault_injector.cpp emulated_rig.cpp lockstep_rig.cpp
+  DEPENDS eyecontact::core eyecontact::devices eyecontact::behaviour eyecontact::vision
+          eyecontact::runtime)

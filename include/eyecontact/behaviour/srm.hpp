@@ -42,11 +42,6 @@ struct SrmParams {
   static SrmParams from_config(const Config& c);
   bool operator==(const SrmParams&) const = default;
 };
-  double robot_head_height_m = 1.2;
-  // Observations older than this count as absent (head: not visible; body: no person).
-  double head_timeout_s = 0.5;
-  double body_timeout_s = 0.5;
-};
 
 // What one frame's rules look at.
 struct SituationInputs {

@@ -1,16 +1,21 @@
 #pragma once
-// The daemon's wiring: config -> session folder -> logging -> record writer -> pipeline threads
-// -> real-time requests -> the 30 Hz loop -> orderly shutdown. Everything eyecontactd does
-// after parsing its command line.
+// A session, in two halves around the choice of its world (runtime/rig.hpp):
+//   prepare_session: config -> method -> session folder -> operator log -> config copy
+//   run_session:     record writer -> pipeline threads -> real-time requests -> the 30 Hz loop
+//                    -> orderly shutdown -> the summary
+// eyecontactd (src/apps/launch.cpp) calls the first, picks a rig, then calls the second.
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
+#include <variant>
 #include <vector>
 #include <string>
 
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/exit_code.hpp"
-#include "eyecontact/sim/fault_plan.hpp"
+#include "eyecontact/behaviour/method_table.hpp"
+#include "eyecontact/core/clock.hpp"
 
 namespace eyecontact {
 
@@ -34,15 +39,34 @@ struct DaemonOptions {
   std::optional<std::string> camera;      // --camera: vision.camera.device, vision.source camera;
                                           //   "none": vision.source none (no head input)
   std::optional<int> head_udp_port;       // --head-udp: vision.source udp on vision.udp.port
-  // --sim-fault (real-time --sim only): device faults the emulators carry out.
-  std::vector<sim::PlannedFault> sim_faults;
 };
 
 // Loads the config named by the options (or the embedded one) and applies the flag overrides.
 // Throws ConfigError.
 Config effective_config(const DaemonOptions& options, std::string* source_name = nullptr);
 
-// Runs one session; returns the process exit code.
-int run_daemon(const DaemonOptions& options);
+// What prepare_session made: the session's config, method and folder, the operator log open.
+struct SessionSetup {
+  Config config;
+  std::string source;      // where the config came from (a path or an embedded name)
+  std::string config_sha;  // sha256 of the effective config (config.yaml)
+  MethodSpec method;       // the study condition's ladder
+  std::string id;          // the session id (the folder's name)
+  std::filesystem::path folder;
+  Nanos wall_start{0};     // wall clock at the start (UTC)
+};
+
+// Steps 1–3: the config (refused with kExitConfig), the session folder (kExitCantCreate), the
+// operator log and the config copy. Returns the exit code instead when the daemon must stop
+// here (an error, or --check-config: kExitOk after printing the config).
+std::variant<SessionSetup, int> prepare_session(const DaemonOptions& options);
+
+// A rig could not be made (a busy port, a missing model, a pty): logged, printed, kExitCantCreate.
+int refuse_devices(const std::string& why);
+
+class Rig;
+struct RunMode;
+// Steps 4–8 on `rig`, as `mode` says; returns the process exit code.
+int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode);
 
 }  // namespace eyecontact

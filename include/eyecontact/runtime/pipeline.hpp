@@ -116,6 +116,9 @@ class Pipeline {
   bool threaded() const { return threaded_; }
   // Lockstep mode: every stage once, in data-flow order, on the calling thread.
   void step_all(Nanos now);
+  // The session's last command: the head goes home. Threaded, the PTU thread is woken and given
+  // up to 200 ms (on `steady`) to send it; in lockstep one more step at `now` sends it.
+  void send_home(Nanos now, Clock& steady);
 
   static constexpr std::size_t kStages = 5;
   std::array<Stage*, kStages> stages();

@@ -1,7 +1,7 @@
 #pragma once
 // A planned device fault for a simulated session (`--sim-fault`): which emulated device, what
 // goes wrong, when (seconds of session time) and for how long. The emulators carry it out
-// (runtime/fault_injector.hpp); the daemon has to notice, record and survive it.
+// (sim/fault_injector.hpp); the daemon has to notice, record and survive it.
 //
 //   laser:unplug@30+2    the laser's device node vanishes at t = 30 s and is back at 32 s
 //                        (a USB-powered URG-04LX reboots: SCIP 1.1 again, timer from 0)

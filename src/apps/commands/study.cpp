@@ -31,6 +31,7 @@
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
+#include "../launch.hpp"
 #include "eyecontact/runtime/daemon.hpp"
 #include "eyecontact/sim/random.hpp"
 #include "registry.hpp"
@@ -123,7 +124,7 @@ extern "C" void study_on_interrupt(int) { g_interrupted = 1; }
   d.log_levels = "warn";
   int code = eyecontact::kExitSoftware;
   try {
-    code = eyecontact::run_daemon(d);
+    code = eyecontact::apps::run_daemon(d);
   } catch (...) {
     code = eyecontact::kExitSoftware;
   }

@@ -5,11 +5,11 @@ eyecontact_test(test_runtime_threaded
   SOURCES test_pipeline.cpp
   DEPENDS eyecontact::runtime
   LABELS threaded)
-# The robot's FDM thread through Devices, on real photos. Not `threaded`: OpenCV's TBB workers
+# The robot's FDM thread through RobotRig, on real photos. Not `threaded`: OpenCV's TBB workers
 # and GDAL synchronise in uninstrumented code, which ThreadSanitizer reports as races in
 # libopencv_dnn and a lock-order inversion in libgdal (with those suppressed it reports nothing).
 eyecontact_test(test_runtime_fdm
-  SOURCES test_devices_fdm.cpp
+  SOURCES test_robot_rig.cpp
   DEPENDS eyecontact::runtime)
 # Its own binary: it replaces the global operator new.
 eyecontact_test(test_no_alloc

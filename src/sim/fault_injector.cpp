@@ -1,4 +1,4 @@
-#include "eyecontact/runtime/fault_injector.hpp"
+#include "eyecontact/sim/fault_injector.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "eyecontact/runtime/sim_world.hpp"
+#include "eyecontact/sim/sim_world.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,5 +1,5 @@
-// The robot's FDM as the daemon wires it: Devices makes the forehead camera's ForeheadGazeSource
-// when vision.fdm.device is set, and attach_gaze() points it at the pipeline's gaze channel, which
+// The robot's FDM as the daemon wires it: RobotRig makes the forehead camera's ForeheadGazeSource
+// when vision.fdm.device is set, and attach() points it at the pipeline's gaze channel, which
 // the loop reads. The camera here is an image sequence of Debian's photos: frontal portraits,
 // then frames of dlib's face-free video (unit/vision/fdm_frames.hpp).
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "eyecontact/runtime/devices.hpp"
+#include "eyecontact/runtime/robot_rig.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
 #include "eyecontact/vision/forehead_gaze_source.hpp"
 #include "test_support/temp_dir.hpp"
@@ -36,17 +36,17 @@ Config robot_config(const std::string& fdm_device) {
   return c;
 }
 
-TEST(DevicesFdm, TheForeheadCameraFeedsThePipelinesGazeChannel) {
+TEST(RobotRigFdm, TheForeheadCameraFeedsThePipelinesGazeChannel) {
   test_support::TempDir dir;
   const Config c = robot_config(write_sequence(dir, 6, 6));
   SteadyClock clock;
-  Devices devices(c, /*sim=*/false, dir.path(), clock);
+  RobotRig devices(c, dir.path(), clock);
   ASSERT_NE(devices.gaze_source(), nullptr);
   EXPECT_NE(devices.describe().find("FDM on forehead camera " + c.vision.fdm.device),
             std::string::npos)
       << devices.describe();
   Pipeline pipeline(c.queues, devices.components(), clock);
-  devices.attach_gaze(pipeline.channels().gaze);  // the daemon's line
+  devices.attach(pipeline.channels(), nullptr, Nanos{0});  // the daemon's line
   LatestBox<GazeObservation>& gaze = pipeline.channels().gaze;
   bool crossed = false;
   GazeObservation last;
@@ -62,30 +62,30 @@ TEST(DevicesFdm, TheForeheadCameraFeedsThePipelinesGazeChannel) {
   }
   GazeObservation g;
   if (gaze.take(g)) last = g;
-  devices.detach_gaze();
+  devices.stop();
   EXPECT_EQ(gaze.published(), 12u);
   EXPECT_TRUE(crossed);
   EXPECT_FALSE(last.crossing);
   EXPECT_EQ(devices.gaze_source()->stats().crossings, 1u);
 }
 
-TEST(DevicesFdm, NoForeheadCameraNoFdm) {
+TEST(RobotRigFdm, NoForeheadCameraNoFdm) {
   test_support::TempDir dir;
   SteadyClock clock;
-  Devices devices(robot_config("none"), false, dir.path(), clock);
+  RobotRig devices(robot_config("none"), dir.path(), clock);
   EXPECT_EQ(devices.gaze_source(), nullptr);
   EXPECT_NE(devices.describe().find("no FDM"), std::string::npos) << devices.describe();
-  LatestBox<GazeObservation> gaze;
-  devices.attach_gaze(gaze);  // no-op
-  devices.detach_gaze();
-  EXPECT_EQ(gaze.published(), 0u);
+  Pipeline pipeline(QueueConfig{}, devices.components(), clock);
+  devices.attach(pipeline.channels(), nullptr, Nanos{0});  // no FDM: nothing starts
+  devices.stop();
+  EXPECT_EQ(pipeline.channels().gaze.published(), 0u);
 }
 
-TEST(DevicesFdm, AMissingForeheadCameraStopsStartUp) {
+TEST(RobotRigFdm, AMissingForeheadCameraStopsStartUp) {
   test_support::TempDir dir;
   SteadyClock clock;
   try {
-    Devices devices(robot_config("/dev/video-eyecontact-none"), false, dir.path(), clock);
+    RobotRig devices(robot_config("/dev/video-eyecontact-none"), dir.path(), clock);
     FAIL() << "the devices started without the forehead camera";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("vision.fdm.device"), std::string::npos) << e.what();
