@@ -1,4 +1,5 @@
-"""Tests of tools/eyecontact-review (issue 8).
+"""Tests of the review tool (issue 8): the package tools/eyecontact_review and its launcher
+tools/eyecontact-review.
 
 Run: /usr/bin/python3 -m unittest discover -s tests/review -v   (ctest: label "review")
 
@@ -8,31 +9,26 @@ against a split-plot example worked with the textbook bracket formulas in exact 
 """
 
 import csv
-import importlib.machinery
-import importlib.util
 import json
 import math
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 import unittest
 from fractions import Fraction as Fr
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-TOOL = os.path.normpath(os.path.join(HERE, "..", "..", "tools", "eyecontact-review"))
+TOOLS = os.path.normpath(os.path.join(HERE, "..", "..", "tools"))
+TOOL = os.path.join(TOOLS, "eyecontact-review")
+PACKAGE = os.path.join(TOOLS, "eyecontact_review")
 PYTHON = "/usr/bin/python3"  # Debian's, with python3-pandas & co. (another may be first on PATH)
 
-
-def load_tool():
-    loader = importlib.machinery.SourceFileLoader("eyecontact_review", TOOL)
-    spec = importlib.util.spec_from_loader("eyecontact_review", loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
-    return mod
-
-
-review = load_tool()
+if TOOLS not in sys.path:
+    sys.path.insert(0, TOOLS)
+from eyecontact_review import analysis, compare, constants, load, questionnaire  # noqa: E402
+from eyecontact_review import stats as review_stats  # noqa: E402
 
 
 def run_tool(*args):
@@ -186,7 +182,7 @@ class MixedAnovaTextbook(unittest.TestCase):
 
     def test_tool_matches_the_hand_values(self):
         from scipy import stats
-        res = review.split_plot_anova(TEXTBOOK, ["b1", "b2", "b3"])
+        res = review_stats.split_plot_anova(TEXTBOOK, ["b1", "b2", "b3"])
         e = res["effects"]
         self.assertEqual(res["subjects"], 6)
         A, B, AB = e["between"], e["within"], e["interaction"]
@@ -219,7 +215,7 @@ class MixedAnovaTextbook(unittest.TestCase):
         lam = np.linalg.eigvalsh(C @ S @ C.T)
         expected = lam.sum() ** 2 / (2 * (lam ** 2).sum())
         from scipy import stats
-        e = review.split_plot_anova(TEXTBOOK, ["b1", "b2", "b3"])["effects"]["within"]
+        e = review_stats.split_plot_anova(TEXTBOOK, ["b1", "b2", "b3"])["effects"]["within"]
         self.assertAlmostEqual(e["gg_epsilon"], expected, places=12)
         self.assertLess(e["gg_epsilon"], 1.0)
         self.assertAlmostEqual(e["p_gg"], stats.f.sf(193 / 13, 2 * expected, 8 * expected),
@@ -227,7 +223,7 @@ class MixedAnovaTextbook(unittest.TestCase):
         # Spherical data: deviations from the level means are the orthogonal contrasts
         # (1,1,-1,-1), (1,-1,1,-1), (1,-1,-1,1), so the covariance is (4/3)·I and ε = 1.
         cs = {"g": [[1, 3, 5], [1, 1, 3], [-1, 3, 3], [-1, 1, 5]]}
-        e = review.split_plot_anova(cs, ["x", "y", "z"])["effects"]["within"]
+        e = review_stats.split_plot_anova(cs, ["x", "y", "z"])["effects"]["within"]
         self.assertAlmostEqual(e["gg_epsilon"], 1.0, places=12)
 
     def test_unbalanced_groups_against_statsmodels(self):
@@ -251,7 +247,7 @@ class MixedAnovaTextbook(unittest.TestCase):
         ssr = {f: smf.ols(f, data=df).fit().ssr for f in
                ("y ~ 1", "y ~ C(A)", "y ~ C(S)", "y ~ C(S) + C(B)",
                 "y ~ C(S) + C(B) + C(A):C(B)")}
-        e = review.split_plot_anova(groups, ["b0", "b1", "b2", "b3"])["effects"]
+        e = review_stats.split_plot_anova(groups, ["b0", "b1", "b2", "b3"])["effects"]
         self.assertAlmostEqual(e["between"]["SS"], ssr["y ~ 1"] - ssr["y ~ C(A)"], places=9)
         self.assertAlmostEqual(e["subjects_within_between"]["SS"],
                                ssr["y ~ C(A)"] - ssr["y ~ C(S)"], places=9)
@@ -275,7 +271,7 @@ class MixedAnovaTextbook(unittest.TestCase):
         import pandas as pd
         from statsmodels.stats.anova import AnovaRM
         data = [[2, 3, 5, 6], [3, 4, 5, 5], [1, 3, 6, 6]]
-        e = review.split_plot_anova({"all": data}, ["M1", "M2", "M3", "M4"])["effects"]
+        e = review_stats.split_plot_anova({"all": data}, ["M1", "M2", "M3", "M4"])["effects"]
         self.assertAlmostEqual(e["within"]["F"], 323 / 23, places=12)  # bracket terms below
         ss, df, F = bracket_split_plot([data])
         self.assertEqual(F["B"], Fr(323, 23))
@@ -733,28 +729,28 @@ class ComparePaper(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stderr)
 
     def test_published_constants(self):
-        self.assertEqual(review.PAPER_TABLE2["M1"]["CFOV"], (0.92, 0.29))
-        self.assertEqual(review.PAPER_TABLE2["M3"]["OFOV"], (0.92, 0.39))  # as printed
-        self.assertEqual(review.PAPER_OVERALL["M1"][0], 0.48)
-        self.assertEqual(review.PAPER_OVERALL["M2"][0], 0.73)
-        self.assertEqual(review.PAPER_OVERALL["M4"][0], 0.93)
-        self.assertEqual(review.PAPER_OVERALL["M3"], (0.94, "from Table 2"))
-        self.assertEqual(review.PAPER_TABLE3, {"M3": {"mean": 1.1, "var": 0.01},
+        self.assertEqual(constants.PAPER_TABLE2["M1"]["CFOV"], (0.92, 0.29))
+        self.assertEqual(constants.PAPER_TABLE2["M3"]["OFOV"], (0.92, 0.39))  # as printed
+        self.assertEqual(constants.PAPER_OVERALL["M1"][0], 0.48)
+        self.assertEqual(constants.PAPER_OVERALL["M2"][0], 0.73)
+        self.assertEqual(constants.PAPER_OVERALL["M4"][0], 0.93)
+        self.assertEqual(constants.PAPER_OVERALL["M3"], (0.94, "from Table 2"))
+        self.assertEqual(constants.PAPER_TABLE3, {"M3": {"mean": 1.1, "var": 0.01},
                                                "M4": {"mean": 2.51, "var": 0.13}})
 
     def test_difference_in_se(self):
-        c = review.difference_in_se(0.5, math.sqrt(0.5), 2, 0.92)
+        c = compare.difference_in_se(0.5, math.sqrt(0.5), 2, 0.92)
         self.assertAlmostEqual(c["difference"], -0.42, places=12)
         self.assertAlmostEqual(c["se"], 0.5, places=12)
         self.assertAlmostEqual(c["difference_se"], -0.84, places=12)
-        c = review.difference_in_se(1.0, 0.0, 12, 1.0)        # both all-success: 0 SE
+        c = compare.difference_in_se(1.0, 0.0, 12, 1.0)        # both all-success: 0 SE
         self.assertEqual(c["difference_se"], 0.0)
-        c = review.difference_in_se(1.0, 0.0, 12, 0.92)       # no SE to measure it in
+        c = compare.difference_in_se(1.0, 0.0, 12, 0.92)       # no SE to measure it in
         self.assertIsNone(c["difference_se"])
         self.assertAlmostEqual(c["difference"], 0.08, places=12)
-        c = review.difference_in_se(1.0, None, 1, 0.92)
+        c = compare.difference_in_se(1.0, None, 1, 0.92)
         self.assertIsNone(c["se"])
-        self.assertIsNone(review.difference_in_se(None, None, 0, 0.92)["difference"])
+        self.assertIsNone(compare.difference_in_se(None, None, 0, 0.92)["difference"])
 
     def test_markdown_shows_ours_slash_paper(self):
         md = self.md.stdout
@@ -841,6 +837,198 @@ class ComparePaper(unittest.TestCase):
         self.assertIn("+0.16 (n < 2, no SE), n=1", r.stdout)
         for name in ("figure9.png", "figure10.png"):
             self.assertTrue(os.path.isfile(os.path.join(out, name)))
+
+
+# ------------------------------------------------------------------------------------------------
+# The modules one by one, on data small enough to work out by hand
+
+
+class StatsOnSmallData(unittest.TestCase):
+    def test_summary(self):
+        d = review_stats.summary([1, 2, 3, 4])  # mean 2.5; Σ(x − 2.5)² = 5, / 3
+        self.assertEqual((d["mean"], d["n"]), (2.5, 4))
+        self.assertAlmostEqual(d["var"], 5 / 3, places=14)
+        self.assertAlmostEqual(d["sd"], math.sqrt(5 / 3), places=14)
+        d = review_stats.summary([5.0])
+        self.assertEqual((d["mean"], d["sd"], d["var"], d["n"]), (5.0, None, None, 1))
+        d = review_stats.summary([])
+        self.assertEqual((d["mean"], d["sd"], d["var"], d["n"]), (None, None, None, 0))
+
+    def test_oneway_anova(self):
+        # Means 2, 3, 6 (grand mean 11/3): SS_b = 3 · (25 + 4 + 49)/9 = 26, df 2;
+        # SS_w = 2 + 2 + 2 = 6, df 6 -> F = 13 / 1 = 13, η² = 26/32.
+        from scipy import stats
+        a = review_stats.oneway_anova([[1, 2, 3], [2, 3, 4], [5, 6, 7]])
+        self.assertAlmostEqual(a["F"], 13.0, places=12)
+        self.assertEqual((a["df"], a["n"]), ([2, 6], [3, 3, 3]))
+        self.assertAlmostEqual(a["eta2"], 26 / 32, places=12)
+        self.assertAlmostEqual(a["p"], stats.f.sf(13.0, 2, 6), places=14)
+        # Two groups: the Table 3 case. Means 2, 5 (grand 3.5): SS_b = 6 · 1.5² = 13.5,
+        # SS_w = 2 + 2 = 4, df 1, 4 -> F = 13.5.
+        a = review_stats.oneway_anova([[1, 2, 3], [4, 5, 6]])
+        self.assertAlmostEqual(a["F"], 13.5, places=12)
+        self.assertAlmostEqual(a["eta2"], 13.5 / 17.5, places=12)
+        # No variance inside the groups: no F (scipy's would be infinite), η² = 1.
+        a = review_stats.oneway_anova([[1, 1], [2, 2]])
+        self.assertIsNone(a["F"])
+        self.assertIsNone(a["p"])
+        self.assertEqual(a["eta2"], 1.0)
+
+    def test_welch_and_paired_t(self):
+        from scipy import stats
+        # x: mean 2, var 1; y: mean 5, var 20/3. SE² = 1/3 + (20/3)/4 = 2 -> t = −3/√2;
+        # Welch df = 2² / ((1/3)²/2 + (5/3)²/3) = 216/53.
+        w = review_stats.welch_t([1, 2, 3], [2, 4, 6, 8])
+        self.assertAlmostEqual(w["t"], -3 / math.sqrt(2), places=12)
+        self.assertAlmostEqual(w["p"], 2 * stats.t.sf(3 / math.sqrt(2), 216 / 53), places=12)
+        self.assertEqual((w["n"], w["mean_diff"]), ([3, 4], -3.0))
+        # d = [1, 2, 3]: mean 2, SD 1, t = 2 / (1/√3) = 2√3, df 2.
+        t = review_stats.paired_t([3, 5, 7], [2, 3, 4])
+        self.assertAlmostEqual(t["t"], 2 * math.sqrt(3), places=12)
+        self.assertAlmostEqual(t["p"], 2 * stats.t.sf(2 * math.sqrt(3), 2), places=12)
+        self.assertEqual(t["df"], 2)
+        self.assertIn("fewer", review_stats.paired_t([1], [2])["note"])
+        self.assertIn("no variance", review_stats.welch_t([1, 1], [2, 2])["note"])
+
+    def test_bonferroni_counts_every_pair_of_the_family(self):
+        tests = review_stats.bonferroni([{"p": 0.01}, {"p": None}, {"p": 0.3}, {"p": 0.2}])
+        self.assertEqual([t["comparisons"] for t in tests], [4] * 4)
+        self.assertAlmostEqual(tests[0]["p_bonferroni"], 0.04, places=14)
+        self.assertIsNone(tests[1]["p_bonferroni"])  # a degenerate pair still counts
+        self.assertEqual(tests[2]["p_bonferroni"], 1.0)  # 1.2, capped
+        self.assertAlmostEqual(tests[3]["p_bonferroni"], 0.8, places=14)
+        self.assertEqual(review_stats.bonferroni([]), [])
+
+    def test_pairs_in_order(self):
+        self.assertEqual(review_stats.pairs(["M1", "M2", "M3"]),
+                         [("M1", "M2"), ("M1", "M3"), ("M2", "M3")])
+
+
+class ModuleBoundaries(unittest.TestCase):
+    """load -> analysis without the command line, and the questionnaire reader."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="review-mod-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def test_load_then_analyse(self):
+        # P1 (CFOV): M1 S, F -> 0.5; M2 S -> 1.  P2 (CFOV): M1 F -> 0; M2 S -> 1.
+        start = {"sim": True, "situation": "CFOV"}
+        for p, m, outcomes in (("P1", "M1", "SF"), ("P1", "M2", "S"), ("P2", "M1", "F"),
+                               ("P2", "M2", "S")):
+            eps = [episode("success" if o == "S" else "failure", m, "CFOV", gaze=1.0 + k)
+                   for k, o in enumerate(outcomes)]
+            write_session(self.tmp, f"{p}-{m}", {**start, "condition": m, "participant": p,
+                                                 "session": f"{p}-{m}", "seed": 1}, eps)
+        rows, info = load.load_episodes([self.tmp])
+        self.assertEqual(len(rows), 5)
+        self.assertEqual(info["counts"]["sessions"], 4)
+        self.assertEqual([(r["participant"], r["method"]) for r in rows],
+                         [("P1", "M1"), ("P1", "M1"), ("P1", "M2"), ("P2", "M1"), ("P2", "M2")])
+        cells = analysis.participant_cells(analysis.episode_frame(rows))
+        self.assertEqual(list(cells["ratio"]), [0.5, 0.0, 1.0, 1.0])  # M1 P1, M1 P2, M2 …
+        rep = analysis.analyse(rows)
+        self.assertEqual(rep["methods"], ["M1", "M2"])
+        m1 = rep["success"]["M1"]["CFOV"]
+        self.assertEqual((m1["mean"], m1["n"], m1["successes"], m1["episodes"]),
+                         (0.25, 2, 1, 3))
+        self.assertAlmostEqual(m1["sd"], math.sqrt(0.125), places=14)
+        self.assertEqual(rep["overall"], {"M1": 1 / 3, "M2": 1.0})
+        # M1 [0.5, 0] vs M2 [1, 1]: d = [−0.5, −1], mean −0.75, SD √0.125, t = −3, df 1
+        t = rep["pairwise"]["methods_overall"][0]
+        self.assertAlmostEqual(t["t"], -0.75 / (math.sqrt(0.125) / math.sqrt(2)), places=12)
+        self.assertEqual(t["comparisons"], 1)
+        self.assertEqual(rep["gaze_time_s"]["M2"]["n"], 2)
+        self.assertIn("error", rep["anova"]["mixed"])  # one situation only
+
+    def test_questionnaire_reader(self):
+        self.assertEqual(questionnaire.parse_likert("1-5"), (1, 5))
+        self.assertEqual(questionnaire.parse_likert(" 0 .. 10 "), (0, 10))
+        with self.assertRaises(Exception):
+            questionnaire.parse_likert("5-5")
+        path = os.path.join(self.tmp, "q.csv")
+        with open(path, "w") as f:
+            f.write("item,score,participant,method\nOverall,3,Q1,M1\nOverall,5,Q1,M2\n")
+        rows = questionnaire.load_questionnaire(path, (1, 7))
+        self.assertEqual(rows, [("Q1", "M1", "Overall", 3), ("Q1", "M2", "Overall", 5)])
+        q = questionnaire.analyse_questionnaire(rows, path, (1, 7))
+        self.assertEqual(q["table"]["Overall"]["M2"], {"mean": 5.0, "sd": None, "n": 1})
+        self.assertIn("error", q["anova"]["Overall"])
+
+
+class Launcher(unittest.TestCase):
+    """tools/eyecontact-review is a few lines that find the package next to it (the source
+    tree) or in ../share/eyecontact/python (installed), and `python3 -m eyecontact_review` is
+    the same command."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="review-launch-")
+        write_session(cls.tmp, "s", {"condition": "M4", "participant": "P1", "session": "s",
+                                     "seed": 1, "sim": True, "situation": "CFOV"},
+                      [episode("success", "M4", "CFOV", gaze=2.0)])
+        cls.session = os.path.join(cls.tmp, "s")
+        cls.source = run_tool(cls.session, "--format", "json")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_the_launcher_is_thin(self):
+        with open(TOOL) as f:
+            code = [x for x in f if x.strip() and not x.lstrip().startswith("#")]
+        self.assertLess(len(code), 25)
+        self.assertTrue(any("from eyecontact_review.cli import main" in x for x in code))
+
+    def test_installed_layout(self):
+        # What `cmake --install` lays out: bin/eyecontact-review and the package under
+        # share/eyecontact/python; run from another folder, through a symlink too.
+        prefix = os.path.join(self.tmp, "prefix")
+        os.makedirs(os.path.join(prefix, "bin"))
+        shutil.copy2(TOOL, os.path.join(prefix, "bin"))
+        shutil.copytree(PACKAGE, os.path.join(prefix, "share", "eyecontact", "python",
+                                              "eyecontact_review"),
+                        ignore=shutil.ignore_patterns("__pycache__"))
+        link = os.path.join(self.tmp, "link-to-review")
+        os.symlink(os.path.join(prefix, "bin", "eyecontact-review"), link)
+        self.assertEqual(self.source.returncode, 0, self.source.stderr)
+        for exe in (os.path.join(prefix, "bin", "eyecontact-review"), link):
+            r = subprocess.run([PYTHON, exe, self.session, "--format", "json"], cwd=self.tmp,
+                               capture_output=True, text=True, timeout=300)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(r.stdout, self.source.stdout)
+        # Without the package the launcher fails (and does not find some other copy).
+        shutil.rmtree(os.path.join(prefix, "share"))
+        r = subprocess.run([PYTHON, os.path.join(prefix, "bin", "eyecontact-review"), "--help"],
+                           cwd=self.tmp, capture_output=True, text=True, timeout=300,
+                           env={**os.environ, "PYTHONPATH": ""})
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("eyecontact_review", r.stderr)
+
+    def test_python_m_is_the_same_command(self):
+        env = {**os.environ, "PYTHONPATH": TOOLS}
+        r = subprocess.run([PYTHON, "-m", "eyecontact_review", self.session, "--format", "json"],
+                           cwd=self.tmp, capture_output=True, text=True, timeout=300, env=env)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.stdout, self.source.stdout)
+        h1 = run_tool("--help")
+        h2 = subprocess.run([PYTHON, "-m", "eyecontact_review", "--help"], cwd=self.tmp,
+                            capture_output=True, text=True, timeout=300, env=env)
+        self.assertEqual((h1.returncode, h2.returncode), (0, 0))
+        self.assertEqual(h1.stdout, h2.stdout)
+        self.assertIn("usage: eyecontact-review", h1.stdout)
+        self.assertIn("exit codes: 0 ok, 2 bad command line or input, 73", h1.stdout)
+
+    def test_cannot_write_exits_73(self):
+        blocker = os.path.join(self.tmp, "a-file")
+        with open(blocker, "w") as f:
+            f.write("x")
+        r = run_tool(self.session, "--out", os.path.join(blocker, "out"))
+        self.assertEqual(r.returncode, 73)
+        self.assertIn("cannot write in", r.stderr)
+        self.assertEqual(r.stdout, "")
 
 
 if __name__ == "__main__":
