@@ -65,14 +65,32 @@ if(EYECONTACT_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# Installation (docs "Installing"): binaries, the review tool, /etc/eyecontact (the robot config
-# and the per-run session.env), the systemd unit, its user and the udev rules, the BlazeFace
-# model when tools/fetch-models has fetched it. `cpack` (or `cmake --build … --target package`)
+# Installation (docs "Installing"): binaries, the review tool and its Python package,
+# /etc/eyecontact (the robot config and the per-run session.env), the systemd unit, its user and
+# the udev rules, the BlazeFace model when tools/fetch-models has fetched it. `cpack` (or `cmake --build … --target package`)
 # makes the DEB from the same rules (cmake/Packaging.cmake).
 include(GNUInstallDirs)
 install(TARGETS eyecontactd eyecontact RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(EXISTS ${PROJECT_SOURCE_DIR}/tools/eyecontact-review)
-  install(PROGRAMS tools/eyecontact-review DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # The review tool: a launcher in bin/ and its Python package, which the launcher finds at
+  # _INSTALLED relative to its own folder (../share/eyecontact/python; with other install dirs
+  # the installed launcher is a copy that names theirs).
+  set(_review_python ${CMAKE_INSTALL_DATADIR}/eyecontact/python)
+  install(DIRECTORY tools/eyecontact_review DESTINATION ${_review_python}
+          FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+  file(RELATIVE_PATH _review_rel ${CMAKE_INSTALL_FULL_BINDIR}
+       ${CMAKE_INSTALL_FULL_DATADIR}/eyecontact/python)
+  if(_review_rel STREQUAL "../share/eyecontact/python")
+    install(PROGRAMS tools/eyecontact-review DESTINATION ${CMAKE_INSTALL_BINDIR})
+  else()
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS tools/eyecontact-review)
+    file(READ tools/eyecontact-review _review_launcher)
+    string(REPLACE "_INSTALLED = \"../share/eyecontact/python\""
+           "_INSTALLED = \"${_review_rel}\"" _review_launcher "${_review_launcher}")
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/review/eyecontact-review "${_review_launcher}")
+    install(PROGRAMS ${CMAKE_CURRENT_BINARY_DIR}/review/eyecontact-review
+            DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
 endif()
 # /etc/eyecontact: where it goes is decided when installing, not here (cmake/InstallConfig.cmake).
 install(CODE "set(EYECONTACT_INSTALL_SYSCONFDIR \"${CMAKE_INSTALL_SYSCONFDIR}\")

@@ -14,8 +14,9 @@ if(EYECONTACT_BENCH)
   add_subdirectory(bench)
 endif()
 
-# tools/eyecontact-review (issue 8): Python unittest on hand-made session folders, run by
-# Debian's interpreter (python3-pandas & co.; another python3 may come first on PATH).
+# The review tool (issue 8: tools/eyecontact-review and its package tools/eyecontact_review):
+# Python unittest on hand-made session folders, run by Debian's interpreter (python3-pandas &
+# co.; another python3 may come first on PATH). The test puts tools/ on sys.path itself.
 add_test(NAME review.unit
          COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/review -v)
 set_tests_properties(review.unit PROPERTIES LABELS "review" TIMEOUT 300 COST 500
