@@ -20,8 +20,9 @@ add_test(NAME source.loggers_used
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/source/check-loggers.cmake)
 set_tests_properties(source.loggers_used PROPERTIES LABELS "source" TIMEOUT 60)
 
-# tools/eyecontact-review (issue 8): Python unittest on hand-made session folders, run by
-# Debian's interpreter (python3-pandas & co.; another python3 may come first on PATH).
+# The review tool (issue 8: tools/eyecontact-review and its package tools/eyecontact_review):
+# Python unittest on hand-made session folders, run by Debian's interpreter (python3-pandas &
+# co.; another python3 may come first on PATH). The test puts tools/ on sys.path itself.
 add_test(NAME review.unit
          COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/review -v)
 set_tests_properties(review.unit PROPERTIES LABELS "review" TIMEOUT 300 COST 500
