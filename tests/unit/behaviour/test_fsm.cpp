@@ -23,6 +23,14 @@ using enum Action;
 
 constexpr Nanos kTick = 10ms;
 
+// The tests' room: the robot head at (1.5, 1) facing −x (pan zero), the target at the origin
+// (not the config's default room: the expected pans below are worked out for this one).
+FsmParams test_params() {
+  FsmParams p = test_params();
+  p.robot_head = Pose2{1.5, 1.0, kPi};
+  return p;
+}
+
 struct Script {
   std::optional<Action> respond_to;  // the first action of this kind is answered
   Nanos latency = 730ms;             // from the action's start to the crossing
@@ -35,14 +43,14 @@ struct Script {
 
 class Sim {
  public:
-  Sim(const MethodSpec& method, Script script, FsmParams params = {})
+  Sim(const MethodSpec& method, Script script, FsmParams params = test_params())
       : script_(script), fsm_(params, method, sink) {
     in_.situation = script.situation;
     in_.target_present = true;
     in_.target_x_m = 0.0;
     in_.target_y_m = 0.0;
   }
-  Sim(std::string_view method, Script script, FsmParams params = {})
+  Sim(std::string_view method, Script script, FsmParams params = test_params())
       : Sim(*default_method_table().find(method), script, params) {}
 
   // One tick at the current time, then time advances.
@@ -424,7 +432,7 @@ TEST(Fsm, CrossingAlreadyPresentCountsAtOnce) {
 }
 
 TEST(Fsm, ActionTimesOutWithoutFeedback) {
-  FsmParams p;
+  FsmParams p = test_params();
   p.action_timeout_s = 2.0;
   Sim sim("M1", Script{.respond_to = std::nullopt, .motion = 1000s}, p);  // the PTU never reports
   sim.run_for(63s);
@@ -435,7 +443,7 @@ TEST(Fsm, ActionTimesOutWithoutFeedback) {
 }
 
 TEST(Fsm, GazeOutlastingTheTimeoutIsCensored) {
-  FsmParams p;
+  FsmParams p = test_params();
   p.gaze_end_timeout_s = 1.0;
   Sim sim("M1", Script{.respond_to = HT, .gaze = 100s}, p);
   sim.run_until_done();
@@ -446,7 +454,7 @@ TEST(Fsm, GazeOutlastingTheTimeoutIsCensored) {
 }
 
 TEST(Fsm, HtAndAwayStayInsidePanLimits) {
-  FsmParams p;
+  FsmParams p = test_params();
   // The target at the origin bears −146.31° from the head; pan zero at +43.69° puts it at
   // +170°, beyond the +159° limit.
   p.robot_head = Pose2{1.5, 1.0, deg_to_rad(43.69)};
@@ -517,7 +525,7 @@ TEST(FsmHold, TheResponseWaitDoesNotCountTheHeldTime) {
 
 TEST(FsmHold, AnActionTimeoutDoesNotCountTheHeldTime) {
   // RT's speech never completes: it ends on the 5 s action timeout, held or not.
-  FsmParams p;
+  FsmParams p = test_params();
   Script never_speaks;
   never_speaks.speech = 1000s;
   never_speaks.situation = Situation::OFOV;
