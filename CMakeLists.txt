@@ -65,14 +65,18 @@ if(EYECONTACT_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# Installation (docs "Installing"): binaries, the review tool, /etc/eyecontact (the robot config
-# and the per-run session.env), the systemd unit, its user and the udev rules, the BlazeFace
-# model when tools/fetch-models has fetched it. `cpack` (or `cmake --build … --target package`)
+# Installation (docs/operations.md, "Installing"): binaries, the review tool, their manual pages,
+# /etc/eyecontact (the robot config and the per-run session.env), the systemd unit, its user and
+# the udev rules, the BlazeFace model when tools/fetch-models has fetched it. `cpack` (or `cmake --build … --target package`)
 # makes the DEB from the same rules (cmake/Packaging.cmake).
 include(GNUInstallDirs)
 install(TARGETS eyecontactd eyecontact RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The manual pages, as written (docs/man/); the DEB gzips them (cmake/CompressManPages.cmake).
+install(FILES docs/man/eyecontactd.8 DESTINATION ${CMAKE_INSTALL_MANDIR}/man8)
+install(FILES docs/man/eyecontact.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 if(EXISTS ${PROJECT_SOURCE_DIR}/tools/eyecontact-review)
   install(PROGRAMS tools/eyecontact-review DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(FILES docs/man/eyecontact-review.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 endif()
 # /etc/eyecontact: where it goes is decided when installing, not here (cmake/InstallConfig.cmake).
 install(CODE "set(EYECONTACT_INSTALL_SYSCONFDIR \"${CMAKE_INSTALL_SYSCONFDIR}\")

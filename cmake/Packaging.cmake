@@ -40,6 +40,10 @@ set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
     ${PROJECT_SOURCE_DIR}/packaging/deb/prerm
     ${PROJECT_SOURCE_DIR}/packaging/deb/postrm)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION TRUE)
+# Debian policy (§12.1): manual pages in a package are compressed with gzip -9n. cpack runs this
+# on its staging tree, after installing and before making the DEB; `cmake --install` keeps them
+# as written.
+set(CPACK_PRE_BUILD_SCRIPTS ${PROJECT_SOURCE_DIR}/cmake/CompressManPages.cmake)
 
 # `make package_source` would otherwise pack the build trees and fetched models too.
 set(CPACK_SOURCE_GENERATOR TGZ)

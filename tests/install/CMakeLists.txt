@@ -29,3 +29,12 @@ set_tests_properties(udev_rules_check_rejects_unknown_group PROPERTIES
 set_tests_properties(udev_rules_parse udev_rules_check_rejects_typo
                      udev_rules_check_rejects_unknown_group PROPERTIES
                      LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)
+
+# The manual pages (docs/man/) as man(1) renders them: no groff warning, a NAME line, the usual
+# sections, nothing wider than 80 columns. man-db and groff-base come from tools/install-deps.
+foreach(page eyecontactd.8 eyecontact.1 eyecontact-review.1)
+  string(REGEX REPLACE "\\.[1-9]$" "" name ${page})
+  add_test(NAME man_page_${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-man-page ${PROJECT_SOURCE_DIR}/docs/man/${page})
+  set_tests_properties(man_page_${name} PROPERTIES LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)
+endforeach()
