@@ -19,7 +19,7 @@ loop:                     # the central state-machine tick
                           # Refused without CAP_SYS_NICE / LimitRTPRIO: one warning, then it runs on.
   lock_memory: true       # mlockall() so no page is paged out under the tick: what the daemon
                           # touches is locked as it comes in (MCL_ONFAULT), its own code and the
-                          # loop's stack at once (README "The 30 Hz loop"); refused = one warning
+                          # loop's stack at once (docs/architecture.md); refused = one warning
   overrun_warn_interval_s: 5   # 0.1 … 3600: at most one overrun warning per interval
 
 queues:                   # capacities of the hand-offs between threads, fixed at start-up
@@ -41,7 +41,7 @@ logging:                  # the operator log (stderr / journal, and operator.log
   to_file: true           # also write operator.log into the session folder
 
 frames:                   # device poses in the room frame: x forward from the laser, y left,
-                          # yaw counter-clockwise from x (SPEC "Geometry")
+                          # yaw counter-clockwise from x (core/geometry.hpp)
   laser:     {x_m: 0.0, y_m: 0.0, yaw_deg: 0}        # URG-04LX scan centre
   laser_height_m: 1.2                                # scan plane at shoulder height
   camera:    {x_m: 0.1, y_m: 0.0, yaw_deg: 0}        # person-facing camera, on the laser's tripod
@@ -78,7 +78,7 @@ body:                     # body tracking (BTM, paper §4.2): ellipse model + pa
   death_misses: 10              # 1 … 1000 missed scans before it ends (10 = 1 s at 10 Hz)
   max_turn_rate_deg_s: 120      # 1 … 720: bodies turn no faster (keeps front and back apart)
 
-vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; README "Vision"
+vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; docs/vision.md
   source: camera          # camera | udp | none: where head observations come from
   camera:                 # the person-facing camera; its pose in the room is frames.camera
     device: /dev/video0   # V4L2 device, camera index (0), video file, image pattern (img/%04d.png),
@@ -115,15 +115,15 @@ vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; R
   wide_yaw_deg: 45        # 10 … 90: beyond this |yaw| the 68-point pose is reported coarse
   filter_min_cutoff_hz: 1.5  # One-Euro filter on the pose: cut-off at rest (lower = smoother)
   filter_beta: 0.3        # … and its speed coefficient (higher = less lag when moving)
-  udp:                    # vision.source: udp — head-pose datagrams (format: README "Vision")
+  udp:                    # vision.source: udp — head-pose datagrams (format: docs/vision.md)
     bind: 127.0.0.1       # IPv4 address; loopback = only trackers on this machine
     port: 5005            # 1 … 65535
     allow_from: 127.0.0.1 # the trackers that may send: IPv4 addresses or prefixes, comma-
                           # separated (10.0.0.7, 192.168.1.0/24); datagrams from any other
                           # source are dropped with a warning. A tracker on another PC needs its
                           # address here, bind set to an address it can reach (or 0.0.0.0), and,
-                          # under systemd, `eyecontact service-network`'s drop-in (README
-                          # "Running it as a service")
+                          # under systemd, `eyecontact service-network`'s drop-in
+                          # (docs/operations.md, "The network")
   fdm:                    # "a face looks at me" on the forehead camera (paper §4.3)
     device: none          # forehead camera, as camera.device; none = FDM off. Must be
                           # another device than camera.device; if it cannot be opened at
@@ -155,7 +155,7 @@ output:                   # the robot's eyes (EBM) and speech (RT), paper §4.3
                           # <session>/speech-NNN.wav. No sound device = one warning, WAV only.
     device: default       # ALSA PCM for playback (aplay -L lists them)
 
-srm:                      # situation recognition (SRM, paper §4.2; SPEC "Situation recognition")
+srm:                      # situation recognition (SRM, paper §4.2)
   cfov_alpha_max_deg: 10  # CFOV: |alpha| <= this (alpha: head direction vs. the robot, deg)
   npfov_alpha_max_deg: 70 # NPFOV: up to this
   fpfov_alpha_max_deg: 90 # FPFOV: up to this
@@ -166,7 +166,7 @@ srm:                      # situation recognition (SRM, paper §4.2; SPEC "Situa
   body_timeout_s: 0.5     # older body estimates count as absent
 
 behaviour:                # the eye-contact state machine (ECM, paper §4.3, §6.4)
-  methods_file: none      # YAML of extra or changed methods (README "Methods"); none = M1-M4
+  methods_file: none      # YAML of extra or changed methods (docs/daemon.md); none = M1-M4
   response_wait_s: 4.0    # wait for a gaze crossing after each action (paper: about 4 s)
   action_timeout_s: 5.0   # an action without completion feedback ends after this
   ht_speed_deg_s: 120     # HT: head turn to the person (paper: 120 deg/s)
@@ -208,7 +208,7 @@ sim:                      # used only with --sim
     p5_deg: 14
     p6_deg: 75
     p7_deg: 100
-  participant:            # the virtual participant (SPEC "The virtual participant")
+  participant:            # the virtual participant (docs/simulation.md)
     eye_height_m: 1.2     # 0.5 … 2.5: seated eye height
     head_turn_max_deg: 45 # 0 … 120: head turn relative to the body; the body turns the rest
     head_speed_deg_s: 180 # 10 … 1000: head turn rate
@@ -217,7 +217,7 @@ sim:                      # used only with --sim
     dwell_sd_s: 1.5
     dwell_min_s: 1.0
     latency_mean_s: 1.0   # action onset → start of the turn toward the robot: N(mean, sd)
-    latency_sd_s: 0.4     #   clipped to [min, max] (SPEC: about 0.5–2 s)
+    latency_sd_s: 0.4     #   clipped to [min, max] (about 0.5–2 s)
     latency_min_s: 0.5
     latency_max_s: 2.0
     gaze_mean_s: 1.1      # gaze at the robot, no blink (paper Table 3, M3: mean 1.1, var 0.01)
@@ -225,7 +225,7 @@ sim:                      # used only with --sim
     gaze_blink_mean_s: 2.5  # … when the robot blinks during it (Table 3, M4: 2.51, var 0.13)
     gaze_blink_sd_s: 0.36
   response:               # 0 … 1: p(response | action, situation), each action given that the
-                          # earlier ones failed (SPEC, from the paper's Table 2); the situation
+                          # earlier ones failed (derived from the paper's Table 2); the situation
                           # is where the moving head is in the participant's visual field
     ht_cfov: 0.92
     ht_npfov: 0.84

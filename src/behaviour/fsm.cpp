@@ -212,7 +212,7 @@ const CommandList& EyeContactFsm::tick(const FsmInput& input) {
     machine_.start(ctx_);
   }
 
-  // SPEC events.jsonl `gaze`: every change of the FDM's "a face looks at me".
+  // The `gaze` record (docs/daemon.md): every change of the FDM's "a face looks at me".
   if (input.gaze_crossing != last_crossing_) {
     last_crossing_ = input.gaze_crossing;
     Record r(ctx_.t_s(), "gaze");

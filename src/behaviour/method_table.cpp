@@ -17,7 +17,7 @@ constexpr std::array<std::pair<std::string_view, Action>, 5> kActions{{
     {"AWAY", Action::AWAY}}};
 constexpr std::array<std::pair<std::string_view, Awareness>, 2> kAwareness{{
     {"BLINK", Awareness::BLINK}, {"WAIT", Awareness::WAIT}}};
-// Situations that may hold a ladder (UNKNOWN never starts an action, SPEC).
+// Situations that may hold a ladder (UNKNOWN never starts an action).
 constexpr std::array<Situation, 4> kLadderSituations{
     Situation::CFOV, Situation::NPFOV, Situation::FPFOV, Situation::OFOV};
 // The FSM keeps an episode's actions in a fixed array (no heap in the tick).

@@ -23,7 +23,7 @@ Situation classify_situation(const SituationInputs& in, const SrmParams& p) {
     if (a <= p.fpfov_alpha_max_rad) return Situation::FPFOV;
   }
   if (!in.head_visible) return Situation::OFOV;
-  // |θ| ≤ π always (wrapped); the SPEC's upper bound 180° is the wrap itself.
+  // |θ| ≤ π always (wrapped); the rule's upper bound 180° is the wrap itself.
   if (in.body_present && std::abs(in.theta_rad) > p.ofov_theta_min_rad) return Situation::OFOV;
   return Situation::UNKNOWN;
 }

@@ -13,7 +13,7 @@ std::string_view Observe::tick(EcContext& ctx) {
   return {};
 }
 
-// SPEC "Situation recognition": UNKNOWN starts no action. A situation whose ladder is empty
+// Situation recognition (paper §4.2): UNKNOWN starts no action. A situation whose ladder is empty
 // (a situation-adaptive method may choose not to act there) keeps waiting.
 std::string_view WaitSituation::tick(EcContext& ctx) {
   if (ctx.in.hold) return {};  // a device is out: no episode starts (reached from OBSERVE)

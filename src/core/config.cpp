@@ -473,7 +473,7 @@ void describe(V& v, Config& c) {
         v.angle_deg(kKeys[i], pc.bearing_rad[i], -180.0, 180.0,
                     "bearing from the seat, CCW from the seat's facing (the person's left > 0)");
     });
-    v.section("participant", "the virtual participant (SPEC \"The virtual participant\")", [&] {
+    v.section("participant", "the virtual participant (docs/simulation.md)", [&] {
       SimParticipantConfig& pc = c.sim.participant;
       v.number("eye_height_m", pc.eye_height_m, 0.5, 2.5, "m", "seated eye height");
       v.angle_deg("head_turn_max_deg", pc.head_turn_max_rad, 0.0, 120.0,

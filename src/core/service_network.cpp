@@ -164,7 +164,7 @@ std::string render_network_dropin(const std::vector<ResolvedEndpoint>& endpoints
 
 std::string blocked_by_ip_policy(std::string_view what) {
   return fmt::format("{}: blocked by the service's IP policy (IPAddressAllow); run `eyecontact "
-                     "service-network` and install its drop-in (README \"Running it as a service\")",
+                     "service-network` and install its drop-in (docs/operations.md, \"The network\")",
                      what);
 }
 

@@ -68,7 +68,7 @@ class ParticleFilterStage final : public Stage {
   }
 
  private:
-  // One `body` record per tracked person per scan (SPEC: room frame, distance from the laser).
+  // One `body` record per tracked person per scan (room frame, distance from the laser).
   void write_records(Nanos now) {
     if (!records_) return;
     const Nanos stamp = scan_.stamp.count() != 0 ? scan_.stamp : now;
@@ -112,7 +112,7 @@ class CameraCaptureStage final : public Stage {
   }
 
  private:
-  // `head` (SPEC): the HDTM's observation in the room frame, on each change of visibility and
+  // `head` (docs/daemon.md): the HDTM's observation in the room frame, on each change of visibility and
   // otherwise at most every kHeadRecordInterval (the camera's 30 Hz would triple the record).
   static constexpr Nanos kHeadRecordInterval = std::chrono::milliseconds(100);
   void write_record(Nanos now) {

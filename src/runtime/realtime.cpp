@@ -63,7 +63,7 @@ RealtimeResult request_realtime(int priority, bool lock_memory) {
     // from now on is locked as it comes in. Without it MCL_CURRENT reads in and locks every page
     // of every mapped library — Debian's OpenCV brings in some 280 of them, most of which the
     // daemon never runs — and the robot daemon's resident set grows from ≈95 MiB to ≈450 MiB
-    // (README "Performance"). What the loop needs is locked eagerly: the daemon's own image and
+    // (docs/performance.md). What the loop needs is locked eagerly: the daemon's own image and
     // the loop's stack.
     int ok = mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT);
     if (ok != 0 && errno == EINVAL) ok = mlockall(MCL_CURRENT | MCL_FUTURE);  // before Linux 4.4

@@ -41,7 +41,7 @@ void Session::update(Nanos now) {
 }
 
 void Session::write(Nanos now) {
-  // Measured PTU position, as often as the driver reports it (SPEC: >= 10 Hz while moving).
+  // Measured PTU position, as often as the driver reports it (the `ptu` record needs >= 10 Hz while moving).
   if (fresh_ptu_ && ptu_.connected) {
     Record r(t(now), "ptu");
     r.field("pan_deg", rad_to_deg(ptu_.pan_rad), 3)

@@ -35,7 +35,7 @@ namespace {
 
 // dlib's 68-point model was trained on boxes of dlib's HOG detector; other detectors' boxes are
 // mapped onto that convention by a scale about the centre and a shift in box units, fitted on
-// the packaged portraits (README "Vision"): {scale, dx, dy}.
+// the packaged portraits (docs/vision.md): {scale, dx, dy}.
 struct BoxMap {
   float scale, dx, dy;
 };
@@ -163,7 +163,7 @@ FaceResult FaceAnalyzer::analyze_face(const cv::Mat& gray, const FaceBox& face,
     }
   }
   if (r.pose.quality == PoseQuality::kFine && std::abs(r.pose.yaw_rad) > options_.wide_yaw_rad) {
-    r.pose.quality = PoseQuality::kCoarse;  // the 68-point fit degrades beyond ~45° (VISION §5)
+    r.pose.quality = PoseQuality::kCoarse;  // the 68-point fit degrades beyond ~45° (docs/vision.md)
     q *= 0.5;
   }
   if (r.pose.quality == PoseQuality::kNone) q = 0.0;

@@ -1,4 +1,4 @@
-// libFuzzer target for the PTU-D46 codec, both sides of the wire (PROTOCOLS Part B). Bytes from
+// libFuzzer target for the PTU-D46 codec, both sides of the wire (docs/protocols.md Part B). Bytes from
 // a serial line are outside input: no byte sequence may crash, hang or hit UB.
 //
 // 1. Host ReplyParser: the whole input at once and in input-derived chunks must give the same

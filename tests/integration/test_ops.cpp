@@ -35,7 +35,7 @@ const std::string kDaemon = EYECONTACTD_PATH;
 constexpr auto kPromptStop = 4s;  // sanitizers: the same shutdown, several times slower
 constexpr auto kStartTimeout = 90s;
 #else
-constexpr auto kPromptStop = 1s;  // the release binary's promise (README, the unit's comment)
+constexpr auto kPromptStop = 1s;  // the release binary's promise (docs/operations.md, the unit's comment)
 constexpr auto kStartTimeout = 30s;
 #endif
 

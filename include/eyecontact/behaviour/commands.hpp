@@ -11,7 +11,7 @@ namespace eyecontact {
 
 struct Command {
   enum class Kind : std::uint8_t {
-    kHeadTurn,   // HT: pan to pan_rad at speed_rad_s (SPEC: 120°/s)
+    kHeadTurn,   // HT: pan to pan_rad at speed_rad_s (paper: 120°/s)
     kHeadShake,  // HS: pan_rad ± amplitude_rad and back to pan_rad at speed_rad_s (240°/s)
     kSay,        // RT: say `text`
     kBlink,      // BLINK: blink the eyes for duration_s (about 1 blink/s, paper Table 1)

@@ -1,5 +1,5 @@
 #pragma once
-// ECM: the eye-contact state machine (paper §4.3 and figure 6; SPEC "Behaviour"), one episode per
+// ECM: the eye-contact state machine (paper §4.3, §6.4 and figure 6), one episode per
 // session (paper §6.3). Deterministic: each tick takes plain inputs (FsmInput) and produces
 // actuator commands (CommandList) and records (RecordSink); no threads, no clock reads, no I/O,
 // no heap in tick() (fixed arrays, stack Records).
@@ -19,7 +19,7 @@
 //                             another direction")
 //   DONE                      writes the `episode` record once the gaze has ended; terminal.
 //
-// Decisions the SPEC leaves open:
+// Decisions the paper leaves open:
 //  - The 4 s wait starts when the action has completed (§4.3 "waits about 4 seconds after each
 //    attempt"); a crossing while the action is still running is a response too.
 //  - A response is the crossing *level*, not its onset: in CFOV the person already looks toward
@@ -34,7 +34,7 @@
 //    observation early; elsewhere it is ignored.
 
 //
-// Records written (events.jsonl, SPEC table; `t` = FsmInput::now in seconds):
+// Records written (events.jsonl, docs/daemon.md; `t` = FsmInput::now in seconds):
 //   state   {from, to}                               every transition, between the old state's
 //                                                    exit and the new state's enter
 //   action  {action, phase:"start", seq, …}          HT/AWAY: pan_deg, speed_deg_s;
@@ -74,7 +74,7 @@ struct FsmParams {
   double rest_pan_rad = 0.0;       // AWAY target, relative to pan zero (frames.robot_head yaw)
   double blink_s = 3.0;            // BLINK used as a ladder action
   std::string reference_term = "excuse me";  // §4.3 RT
-  // Table 1 limits; no command leaves them, whatever a plan says (SPEC "Hardware facts").
+  // Table 1 limits; no command leaves them, whatever a plan says (the PTU is never commanded outside them).
   double pan_min_rad = deg_to_rad(-159.0);
   double pan_max_rad = deg_to_rad(159.0);
   double max_speed_rad_s = deg_to_rad(300.0);

@@ -1,5 +1,5 @@
 #pragma once
-// Methods as data (SPEC "Behaviour", paper §6.4): a method is, per viewing situation, a ladder of
+// Methods as data (paper §6.4): a method is, per viewing situation, a ladder of
 // attention-capture actions tried one after another (each after the previous one failed to get a
 // gaze crossing within the wait), plus how the robot shows awareness after a crossing. The FSM
 // (fsm.hpp) knows no method by name: adding an M5 is a YAML entry, never code.
@@ -14,7 +14,7 @@
 //       situations:             # optional: per-situation ladders replacing `ladder`
 //         OFOV: [RT]            #   keys CFOV, NPFOV, FPFOV, OFOV; [] = never act there
 //
-// Ladder actions: HT, HS, RT, BLINK. UNKNOWN never has a ladder (SPEC: "no action is started").
+// Ladder actions: HT, HS, RT, BLINK. UNKNOWN never has a ladder: no action is started there.
 
 #include <array>
 #include <cstdint>
@@ -27,7 +27,7 @@
 
 namespace eyecontact {
 
-// One concept, one name (SPEC "Behaviour"): these strings are the `action` field of records.
+// One concept, one name: these strings are the `action` field of records.
 enum class Action : std::uint8_t { HT, HS, RT, BLINK, AWAY };
 std::string_view to_string(Action a);
 std::optional<Action> parse_action(std::string_view s);
@@ -57,8 +57,8 @@ struct MethodTable {
   void put(MethodSpec spec);
 };
 
-// SPEC defaults: M1 HT; M2 HT→HS; M3 HT→HS→RT awareness WAIT; M4 HT→HS→RT awareness BLINK;
-// the same ladder in every situation (SPEC: the paper's M3 and M4 share their capture plan).
+// Defaults (paper §6.4): M1 HT; M2 HT→HS; M3 HT→HS→RT awareness WAIT; M4 HT→HS→RT awareness BLINK;
+// the same ladder in every situation (the paper's M3 and M4 share their capture plan).
 MethodTable default_method_table();
 
 // Parses the YAML above. Methods from the text are added to `base` (replacing same-named ones),

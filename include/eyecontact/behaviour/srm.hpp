@@ -1,9 +1,9 @@
 #pragma once
 // SRM: the paper's situation recognition rules (paper §4.2 "Situation Recognition Module", with
-// the typos resolved in SPEC "Situation recognition"). Deterministic: plain inputs, plain outputs,
+// its typos resolved into one consistent reading). Deterministic: plain inputs, plain outputs,
 // no clock reads, no threads, no I/O, no heap after construction.
 //
-// Angles (SPEC "Geometry", all in the room frame, radians):
+// Angles (core/geometry.hpp conventions, all in the room frame, radians):
 //   α = yaw of the person's head direction relative to the direction from the person's head to
 //       the robot head, wrapped to (-π, π]. α > 0: the person looks counter-clockwise (to their
 //       left) of the robot. Person at (0,0) looking +x, robot head at (0,1): α = −90°.
@@ -21,7 +21,7 @@
 namespace eyecontact {
 
 struct SrmParams {
-  // Thresholds (SPEC table; config in degrees, converted here once).
+  // Thresholds (paper §4.2; config in degrees, converted here once).
   double cfov_alpha_max_rad = deg_to_rad(10.0);   // CFOV:  |α| ≤ 10°
   double npfov_alpha_max_rad = deg_to_rad(70.0);  // NPFOV: 10° < |α| ≤ 70°
   double fpfov_alpha_max_rad = deg_to_rad(90.0);  // FPFOV: 70° < |α| ≤ 90°
@@ -49,7 +49,7 @@ struct SituationInputs {
 };
 
 // The raw (undebounced) rule table. Precedence, and why:
-//  1. no person → UNKNOWN (SPEC: "or no person tracked").
+//  1. no person → UNKNOWN (no person tracked).
 //  2. a visible head with |β| ≤ 10° and |α| ≤ 90° → CFOV / NPFOV / FPFOV: the head direction is
 //     the better gaze cue; the body is the fallback "when the system loses the head" (§4.2).
 //  3. head not visible, or 90° < |θ| ≤ 180° → OFOV.
@@ -90,7 +90,7 @@ class Srm final : public SituationRecognizer {
   bool changed_ = false;
 };
 
-// Writes the `situation` record (SPEC events.jsonl: situation, alpha_deg, beta_deg, theta_deg)
+// Writes the `situation` record (docs/daemon.md: situation, alpha_deg, beta_deg, theta_deg)
 // when the recognised situation differs from the last one written. Works with any recognizer.
 // Starts from UNKNOWN: the first record appears when a situation is first recognised.
 class SituationRecorder {

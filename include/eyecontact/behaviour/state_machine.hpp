@@ -1,5 +1,5 @@
 #pragma once
-// A generic state-machine driver (STYLE "BehaviorTree.CPP"): a state is a small object with
+// A generic state-machine driver (in the manner of BehaviorTree.CPP's nodes): a state is a small object with
 // enter / tick / exit hooks; the driver that calls them owns the states and knows nothing of eye
 // contact. Transitions go by state name. Single-threaded; no heap after the states are added.
 //

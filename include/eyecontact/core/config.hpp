@@ -16,9 +16,9 @@
 
 namespace eyecontact {
 
-// Study conditions (SPEC "Behaviour"): which attention-capture ladder a session runs.
+// Study conditions (paper §6.4): which attention-capture ladder a session runs.
 enum class Condition { M1, M2, M3, M4 };
-// Viewing situations of the target person relative to the robot (SPEC "Situation recognition").
+// Viewing situations of the target person relative to the robot (paper §4.2).
 enum class Situation { CFOV, NPFOV, FPFOV, OFOV, UNKNOWN };
 
 std::string_view to_string(Condition c);
@@ -58,7 +58,7 @@ struct LoggingConfig {
   bool to_file = true;         // operator.log in the session folder
 };
 
-// Poses of the devices in the room frame (SPEC "Geometry").
+// Poses of the devices in the room frame (core/geometry.hpp).
 struct FramesConfig {
   Pose2 laser{0.0, 0.0, 0.0};
   double laser_height_m = 1.2;              // shoulder height of a seated adult
@@ -189,7 +189,7 @@ struct OutputConfig {
   SpeechConfig speech;
 };
 
-// SRM (paper §4.2; SPEC "Situation recognition"): the rule thresholds and the debounce.
+// SRM (paper §4.2): the rule thresholds and the debounce.
 struct SrmConfig {
   double cfov_alpha_max_rad = deg_to_rad(10.0);   // CFOV:  |α| ≤ 10°
   double npfov_alpha_max_rad = deg_to_rad(70.0);  // NPFOV: 10° < |α| ≤ 70°
@@ -201,7 +201,7 @@ struct SrmConfig {
   double body_timeout_s = 0.5;
 };
 
-// ECM (paper §4.3, §6.4; SPEC "Behaviour"): the eye-contact state machine and its actions.
+// ECM (paper §4.3, §6.4): the eye-contact state machine and its actions.
 struct BehaviourConfig {
   std::string methods_file = "none";               // extra/changed methods (YAML); none = M1–M4
   double response_wait_s = 4.0;                    // §4.3 footnote 1
@@ -231,7 +231,7 @@ struct SimPaintingsConfig {
                                          deg_to_rad(100.0)};
 };
 
-// The virtual participant's behaviour (SPEC "The virtual participant").
+// The virtual participant's behaviour (docs/simulation.md).
 struct SimParticipantConfig {
   double eye_height_m = 1.2;                     // seated eye height
   double head_turn_max_rad = deg_to_rad(45.0);   // head relative to body; beyond, the body turns
@@ -242,7 +242,7 @@ struct SimParticipantConfig {
   double dwell_min_s = 1.0;
   double latency_mean_s = 1.0;                   // action onset → start turning to the robot,
   double latency_sd_s = 0.4;                     //   N(mean, sd) clipped to [min, max]
-  double latency_min_s = 0.5;                    //   (SPEC: about 0.5–2 s)
+  double latency_min_s = 0.5;                    //   (about 0.5–2 s)
   double latency_max_s = 2.0;
   double gaze_mean_s = 1.1;                      // gaze at the robot without a blink
   double gaze_sd_s = 0.1;                        //   (paper Table 3, M3: var 0.01)
@@ -251,7 +251,7 @@ struct SimParticipantConfig {
 };
 
 // p(the participant responds | action, their situation), each action given that the earlier
-// ones failed (SPEC table, derived from the paper's Table 2). Rows HT, HS, RT, BLINK (the order
+// ones failed (derived from the paper's Table 2). Rows HT, HS, RT, BLINK (the order
 // of behaviour's Action); columns CFOV, NPFOV, FPFOV, OFOV (the order of Situation). RT in CFOV
 // and BLINK as an attention action have no data in the paper: assumed values.
 struct SimResponseConfig {

@@ -1,5 +1,5 @@
 #pragma once
-// Geometry of the room frame (see SPEC "Geometry"): ground plane, x forward from the laser, y left,
+// Geometry of the room frame, the one convention of the project: ground plane, x forward from the laser, y left,
 // z up, angles counter-clockwise. Radians everywhere inside; degrees only where config, logs and
 // records meet people (deg_to_rad / rad_to_deg are called at those edges only).
 

@@ -1,6 +1,6 @@
 #pragma once
-// Record: one line of the experiment record events.jsonl (format in README "The experiment
-// record"), built in a fixed buffer so that the 30 Hz tick can make one without touching the
+// Record: one line of the experiment record events.jsonl (format in docs/daemon.md, "The
+// experiment record"), built in a fixed buffer so that the 30 Hz tick can make one without touching the
 // heap. Fields are appended in order; strings are JSON-escaped; non-finite numbers become null.
 // A record that does not fit its buffer is marked overflowed and the writer counts it as lost
 // (it is never cut silently).

@@ -4,8 +4,8 @@
 // laser is on Ethernet (devices.laser.port tcp:HOST:PORT), whose camera is a network stream
 // (vision.camera.device, vision.fdm.device as http://, rtsp://, … URLs) or whose head poses come
 // from a tracker on another PC (vision.source udp, vision.udp.allow_from) allows exactly those
-// addresses with a drop-in that `eyecontact service-network` prints (README "Running it as a
-// service"). The functional core of that command: which endpoints a config uses, and the drop-in
+// addresses with a drop-in that `eyecontact service-network` prints (docs/operations.md,
+// "The network"). The functional core of that command: which endpoints a config uses, and the drop-in
 // for their addresses. Resolving host names is the command's (IPAddressAllow= takes addresses).
 
 #include <optional>

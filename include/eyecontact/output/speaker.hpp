@@ -1,5 +1,5 @@
 #pragma once
-// Speaker: the RT action (paper §4.3, SPEC "Behaviour"): speaks the reference term with
+// Speaker: the RT action (paper §4.3): speaks the reference term with
 // espeak-ng, always writes it to a WAV file (speech-001.wav, speech-002.wav, … in wav_dir) and,
 // when playback is on, also plays it to the sound device (ALSA).
 //

@@ -13,7 +13,7 @@
 
 namespace eyecontact {
 
-// Exit codes (documented in the README and --help).
+// Exit codes (documented in docs/daemon.md, eyecontactd(8) and --help).
 enum ExitCode : int {
   kExitOk = 0,
   kExitUsage = 2,           // bad flag or flag value

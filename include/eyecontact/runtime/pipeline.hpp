@@ -1,5 +1,5 @@
 #pragma once
-// The daemon's thread structure (design card): five worker threads joined to the central loop
+// The daemon's thread structure (docs/architecture.md): five worker threads joined to the central loop
 // by bounded lock-free hand-offs.
 //
 //   laser-capture ──scans(SPSC)──▶ particle-filter ──bodies(SPSC)──▶ srm ──situation(latest)──▶ loop

@@ -1,6 +1,6 @@
 #pragma once
-// VirtualParticipant: the seated person of the paper's experiment (SPEC "The virtual
-// participant"). Deterministic: step() takes what the robot does this step and the step length,
+// VirtualParticipant: the seated person of the paper's experiment (docs/simulation.md).
+// Deterministic: step() takes what the robot does this step and the step length,
 // and returns the participant's true state; no threads, no clock reads (time is the sum of the
 // dt_s given), no heap after construction; the same seed gives the same sequence.
 //
@@ -132,7 +132,7 @@ class VirtualParticipant {
   double gaze_until_s_ = 0.0;
 };
 
-// The `truth` record (SPEC events.jsonl, sim only): head and body pose, what the participant
+// The `truth` record (docs/daemon.md, sim only): head and body pose, what the participant
 // looks at, and where MR is in their visual field. Degrees at this edge.
 Record make_truth_record(double t_s, const ParticipantState& s);
 

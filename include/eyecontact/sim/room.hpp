@@ -6,7 +6,7 @@
 // the daemon) and the static one (SR, sim.static_head) stand in the participant's right and left
 // monocular fields; the person-facing camera (frames.camera) tracks the head.
 //
-// Conventions (SPEC "Geometry", the SRM's in behaviour/srm.hpp): room frame, radians.
+// Conventions (core/geometry.hpp, the SRM's in behaviour/srm.hpp): room frame, radians.
 //   α = yaw of the head direction relative to the direction from the head to MR, in (-π, π];
 //   β = head pitch minus the elevation of MR seen from the head;
 //   θ = body orientation relative to the direction from the body centre to MR.

@@ -1,6 +1,6 @@
 #pragma once
 // Parameters of the BTM (paper §4.2 "Body Tracing Module"). A plain struct with defaults; the
-// config loader fills it (keys listed in tracking/README of issue 4). Lengths in metres, angles in
+// config loader fills it (keys: the `body` section of config/eyecontact.yaml). Lengths in metres, angles in
 // radians, times in seconds; degrees appear only where config meets people.
 
 #include <cstdint>
@@ -11,7 +11,7 @@ namespace eyecontact {
 
 struct BodyTrackerParams {
   // --- laser ------------------------------------------------------------------------------
-  Pose2 laser_pose;                 // the laser in the room frame (SPEC "Geometry")
+  Pose2 laser_pose;                 // the laser in the room frame (core/geometry.hpp)
   int laser_steps_per_rev = 1024;   // URG-04LX ARES (docs/protocols.md A8); driver reads PP
   int laser_front_step = 384;       // URG-04LX AFRT (A8)
   double laser_min_range_m = 0.020;  // DMIN: smaller values are error codes (A8)

@@ -1,5 +1,5 @@
 #pragma once
-// BTM (paper §4.2, SPEC row BTM): scans → up to two tracked bodies. EllipseBodyTracker owns the
+// BTM (paper §4.2): scans → up to two tracked bodies. EllipseBodyTracker owns the
 // scan conversion, the distance image, one particle filter per person and the track manager
 // (clustering of unexplained points, birth after N scans, death after M misses, stable ids,
 // target selection). Deterministic: one std::mt19937_64 seeded from the params, no clock reads

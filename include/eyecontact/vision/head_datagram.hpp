@@ -12,7 +12,7 @@
 //   ECHEAD 1     magic and format version
 //   seq          0 … 4294967295, increasing by one per datagram (a decrease of more than 1000 is
 //                taken as a restarted sender; others that are not increases are dropped)
-//   frame        room   — position and angles in the room frame (SPEC "Geometry")
+//   frame        room   — position and angles in the room frame (core/geometry.hpp)
 //                camera — in the person-facing camera's body frame (x along the optical axis,
 //                         y left, z up), angles camera-relative (0 0 0 = facing the camera);
 //                         converted with frames.camera and vision.camera.pitch_deg
@@ -20,7 +20,7 @@
 //                must still be well-formed)
 //   x_m y_m z_m  metres, |value| ≤ 100
 //   yaw_deg      −180 … 180, positive toward the person's left; pitch_deg −90 … 90, positive up;
-//   roll_deg     −180 … 180 (SPEC "Head-pose conventions")
+//   roll_deg     −180 … 180 (vision/types.hpp)
 //   confidence   0 … 1
 // Numbers: an optional '-', digits, an optional fraction, an optional exponent (no '+' sign in
 // front, no inf/nan, no hex). Anything else is rejected with a reason; nothing is guessed.

@@ -1,5 +1,5 @@
 #pragma once
-// Recorded ground truth for the head pose (README "Vision": how a lab records it). An ArUco
+// Recorded ground truth for the head pose (docs/vision.md: how a lab records it). An ArUco
 // marker (cv::aruco) is fixed rigidly on a headband, above the eyebrows, facing forward. Its pose
 // in every frame, after removing the constant marker↔head rotation, is the head's true rotation.
 // That offset is calibrated from the first frames, during which the subject looks straight into

@@ -3,7 +3,7 @@
 // shape predictor (Kazemi & Sullivan 2014), the model of Debian's libdlib-data
 // (/usr/share/dlib/shape_predictor_68_face_landmarks.dat; ≈1.8 ms a fit on an idle core, 3.5–4 ms
 // with the 2-core machine loaded). Licence note: the
-// model was trained on iBUG 300-W, whose terms exclude commercial use (README "Vision").
+// model was trained on iBUG 300-W, whose terms exclude commercial use (docs/vision.md).
 // dlib stays inside src/vision/landmarks.cpp. fit() is const and re-entrant.
 //
 // The predictor is neither mirror-symmetric nor smooth in its input: on grace_hopper.jpg the
@@ -14,7 +14,7 @@
 //    fits, which is mirror-equivariant up to the detector's box and less noisy;
 //  - the face is resampled to ≥ 320 px before the fit (dlib returns whole pixels of its input).
 // Together they cut the per-frame pitch noise of a still 70-px face under camera noise from
-// 0.4–2.9° to 0.2–1.4° SD (README "Vision"). Cost: one more predictor run, ≈3.5 ms here (the
+// 0.4–2.9° to 0.2–1.4° SD (docs/vision.md). Cost: one more predictor run, ≈3.5 ms here (the
 // predictor is memory-bound: every run reads a leaf of each of its thousands of trees).
 //
 // The model file (100 MB, ≈0.6 s to read) is loaded once per process and shared by every

@@ -1,7 +1,7 @@
 #pragma once
 // HDTM/FDM value types shared by the detector, the landmarker, the pose solver and the tracker.
 //
-// Frames (SPEC "Geometry", "Head-pose conventions"):
+// Frames (core/geometry.hpp), and the head-pose conventions of the project:
 //  - image: pixels, x right, y down (OpenCV).
 //  - camera body: x along the optical axis, y to the image's left, z to the image's top — the
 //    room frame's axis convention, attached to the camera. FramesConfig::camera (+ height and

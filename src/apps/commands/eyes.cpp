@@ -1,4 +1,4 @@
-// `eyecontact eyes`: the robot's CG eyes (EBM) without the daemon — for the README images, the
+// `eyecontact eyes`: the robot's CG eyes (EBM) without the daemon — for the images in docs/, the
 // lab and the projector set-up.
 //   eyecontact eyes --png FILE [--pan-deg X] [--tilt-deg Y] [--closure C]   one frame
 //   eyecontact eyes --strip FILE                     the blink frames side by side, labelled
@@ -74,7 +74,7 @@ bool write_png(const std::string& path, const cv::Mat& img) {
 // open again, each frame labelled with its name and its time within the blink.
 cv::Mat blink_strip(const EyesConfig& e) {
   EyeRendererParams p = renderer_params(e);
-  // Frames 320 px wide keep the strip readable on a README page.
+  // Frames 320 px wide keep the strip readable on a docs page.
   const double scale = 320.0 / p.width_px;
   p.width_px = 320;
   p.height_px = std::max(64, static_cast<int>(std::lround(p.height_px * scale)));

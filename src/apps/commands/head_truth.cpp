@@ -5,7 +5,7 @@
 // during the first N frames the subject looks straight into the camera (that calibrates the
 // marker's mounting offset), then sweeps yaw, pitch and roll. Prints the mean absolute error per
 // |true yaw| bin (0–30°, 30–60°, 60–90°) and how often the tracker had no pose; --csv writes one
-// line per frame. README "Vision" describes the recording protocol.
+// line per frame. docs/vision.md describes the recording protocol.
 // Exit 0 ok, 1 the recording cannot be read or has no marker, 2 bad flags, 78 config error,
 // 79 a model is missing.
 

@@ -1,7 +1,7 @@
 // `eyecontact probe ptu --port PATH [--baud N] [--pan DEG] [--tilt DEG] [--json]`: brings a
 // PTU-D46 up the way the daemon does (PtuDriver), prints what it says about itself (firmware,
 // resolution, limits, position) and optionally moves it. A target outside the unit's limits is
-// refused before anything is sent (SPEC "Hardware facts"). Like the daemon, the probe owns the port
+// refused before anything is sent (the PTU is never commanded outside its limits). Like the daemon, the probe owns the port
 // while it runs (SerialLink's lock): a port another process owns is refused at once (exit 1).
 
 #include <cmath>

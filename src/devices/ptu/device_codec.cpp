@@ -130,11 +130,11 @@ Sentence verbose_sentence(Op query) {
     case Op::kPanLowerSpeed: case Op::kTiltLowerSpeed:
       return {"Minimum ", " speed is ", " positions/sec"};         // D46-23
     case Op::kPanAccel: case Op::kTiltAccel:
-      return {"", " acceleration is ", " positions/sec^2"};        // D300 p.23
+      return {"", " acceleration is ", " positions/sec^2"};        // D300 manual p. 23
     case Op::kPanBaseSpeed: case Op::kTiltBaseSpeed:
       return {"Current ", " base speed is ", " positions/sec"};    // D46-22
     case Op::kPanDeltaSpeed: case Op::kTiltDeltaSpeed:
-      return {"Current ", " speed is ", " positions/sec"};         // D300-22
+      return {"Current ", " speed is ", " positions/sec"};         // D300 manual p. 22
     default:
       return {"", " value is ", ""};
   }

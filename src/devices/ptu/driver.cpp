@@ -719,7 +719,7 @@ bool PtuDriver::poll(PtuState& out, milliseconds timeout) {
     if (now >= next_feedback_) {
       const bool moving = state_.moving || target_pending_;
       const Nanos period = moving ? options_.feedback_period_moving : options_.feedback_period_idle;
-      // Absolute schedule; after an overrun skip ahead instead of bursting (STYLE: loop timing).
+      // Absolute schedule; after an overrun skip ahead instead of bursting (as the 30 Hz loop does).
       next_feedback_ += period;
       if (next_feedback_ <= now) next_feedback_ = now + period;
       fresh = read_position(true);
@@ -747,7 +747,7 @@ bool PtuDriver::poll(PtuState& out, milliseconds timeout) {
 std::int32_t PtuDriver::clamp_position(std::int32_t pos, std::int32_t lo, std::int32_t hi,
                                        std::string_view axis) {
   if (pos >= lo && pos <= hi) return pos;
-  // SPEC "Hardware facts": never commanded outside its limits, whatever a plan says.
+  // Never commanded outside its limits, whatever a plan says.
   ++stats_.position_clamps;
   const std::int32_t c = std::clamp(pos, lo, hi);
   if (stats_.position_clamps % kClampLogEvery == 1) {

@@ -83,7 +83,7 @@ void PtuEmulator::run() {
   Nanos unplugged_at{0};
   while (!stop_) {
     const Nanos now = elapsed();
-    // Scheduled link faults (PROTOCOLS B9 knobs; Part C #10 for the unplug).
+    // Scheduled link faults (docs/protocols.md B9 faults; the unplug is a pulled USB adapter).
     if (options_.unplug_after && !scheduled_unplug_done && now >= *options_.unplug_after) {
       scheduled_unplug_done = true;
       plug_request_ = -1;

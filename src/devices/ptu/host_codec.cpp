@@ -73,7 +73,7 @@ DeviceError classify_error(std::string_view message) {
 namespace {
 
 // Axis letters of the reset replies: both axes (`R`), and the single-axis forms FLIR v3 prints
-// for RP/RT (B7, INDI). The `*` follows the last letter.
+// for RP/RT (B7, the INDI driver). The `*` follows the last letter.
 constexpr std::array<std::string_view, 3> kResetPatterns{"TTPP", "PP", "TT"};
 
 bool is_reset_pattern(std::string_view held) {

@@ -7,7 +7,7 @@
 namespace eyecontact::ptu {
 namespace {
 
-constexpr std::string_view kInitializingText = "Initializing...";  // FLIR v3 banner (B7, INDI)
+constexpr std::string_view kInitializingText = "Initializing...";  // FLIR v3 banner (B7, the INDI driver)
 
 std::int64_t round_pos(double p) { return std::llround(p); }
 
@@ -195,7 +195,7 @@ void PtuModel::pump() {
 void PtuModel::handle_byte(char c) {
   if (settings_.echo) {
     // B3: every received character is re-sent, the delimiter too; a CR comes back as CR LF.
-    // Model choice: the LF of a CR LF pair is not echoed again (INDI's captures show one line
+    // Model choice: the LF of a CR LF pair is not echoed again (the INDI driver's captures show one line
     // end per command sent with CR LF).
     if (c == '\r') {
       emit(kLineEnd);
@@ -297,7 +297,7 @@ void PtuModel::execute(const DeviceCommand& cmd) {
       return;
     case Op::kReset:
       if (settings_.reset_mode == ResetMode::kDisabled) {
-        reply_ok();  // model choice for RD (Part D #6)
+        reply_ok();  // model choice for RD (the manuals and drivers disagree)
         return;
       }
       start_homing(params_.reset_duration, false);
@@ -435,7 +435,7 @@ void PtuModel::execute_axis(const DeviceCommand& cmd, Axis a) {
     case Op::kPanAccel:
       if (!cmd.value) return answer(s.accel_pos_s2);
       if (*cmd.value <= 0) return reply_error(kIllegalArgumentMessage);
-      s.accel_pos_s2 = *cmd.value;  // not on-the-fly (D300 p.23)
+      s.accel_pos_s2 = *cmd.value;  // not on-the-fly (PTU-D300 manual p. 23)
       return reply_ok();
     case Op::kHaltPan:
       halt(a);
@@ -482,7 +482,7 @@ void PtuModel::set_speed(Axis a, std::int64_t speed) {
   if (speed < s.lower_pos_s) return reply_error(speed_below_message(s.lower_pos_s));
   if (speed > s.upper_pos_s) return reply_error(speed_exceeds_message(a, s.upper_pos_s));
   s.speed_pos_s = clamp_i32(speed);
-  if (ax.motion.moving_at(now_)) start_move(a, ax.motion.target());  // on the fly (D300-22)
+  if (ax.motion.moving_at(now_)) start_move(a, ax.motion.target());  // on the fly (PTU-D300 manual p. 22)
   reply_ok();
 }
 
@@ -546,7 +546,7 @@ void PtuModel::finish_homing() {
   if (power_up_homing_) {
     power_up_homing_ = false;
     if (params_.power_up_banner) {
-      emit("*");  // completes `Initializing...*` (B7, INDI)
+      emit("*");  // completes `Initializing...*` (B7, the INDI driver)
       emit(kLineEnd);
     }
     return;

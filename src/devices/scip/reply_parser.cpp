@@ -304,7 +304,7 @@ std::optional<int> field_int(const Reply& r, std::string_view label) {
   const auto f = find_field(r, label);
   if (!f) return std::nullopt;
   std::string_view s = *f;
-  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);  // SPEC-21 prints "ARES: 1024"
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);  // SCIP 2.0 spec. p. 21 prints "ARES: 1024"
   int v = 0;
   const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
   if (res.ec != std::errc{} || res.ptr != s.data() + s.size()) return std::nullopt;

@@ -22,7 +22,7 @@ constexpr Symbol kSymbols[] = {
     {"CR", Command::kCR}, {"HS", Command::kHS},
 };
 
-// Bit rates SS accepts (A5, SPEC-16).
+// Bit rates SS accepts (A5, SCIP 2.0 specification p. 16).
 constexpr std::uint32_t kBitRates[] = {19200, 38400, 57600, 115200, 250000, 500000, 750000};
 
 // Fixed-width ASCII decimal; -1 when any character is not a digit.

@@ -398,7 +398,7 @@ bool UrgDriver::start_up() {
   connect_fault_ = DeviceFault::kSilent;  // opened, but no usable answer (yet)
   if (!probe_mode()) return false;
 
-  // PP: what the sensor says about itself is what we use (STYLE: no hard-coding).
+  // PP: what the sensor says about itself is what we use (nothing about the sensor is hard-coded).
   if (!command(Request::simple(Command::kPP), "PP")) return false;
   auto pp = decode_pp(parser_.reply());
   if (!pp) {
@@ -411,7 +411,7 @@ bool UrgDriver::start_up() {
                           link_->describe(), pp->ares, pp->amin, pp->amax, pp->scan_rpm));
     return false;
   }
-  // VV and II: identity and health. Their sums may be wrong on real units (A2, Part D.1).
+  // VV and II: identity and health. Their sums may be wrong on real units (A2, docs/protocols.md Part C).
   std::optional<VersionInfo> vv;
   if (command(Request::simple(Command::kVV), "VV")) vv = decode_vv(parser_.reply());
   if (!vv) logging::get("laser")->warn("{}: VV unreadable; continuing", link_->describe());

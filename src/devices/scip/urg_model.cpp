@@ -124,7 +124,7 @@ void UrgModel::emit_scan_block(Nanos scan_start) {
   scratch_.clear();
   const int hw = faults_.hardware_error_status;
   if (is_hardware_code(hw)) {
-    // A scan that could not be measured: echo + hardware status + empty line (A3, SPEC-11).
+    // A scan that could not be measured: echo + hardware status + empty line (A3, SCIP 2.0 specification p. 11).
     append_simple_reply(scratch_, echo, status_of_number(hw));
   } else {
     scene_.fill(ranges_by_step_, scan_start);

@@ -1,5 +1,5 @@
-// The eye-contact FSM (paper §4.3, §6.3–6.4; SPEC "Behaviour") on a virtual timeline: 10 ms ticks
-// so every SPEC duration (60 s, 4 s, 3 s) is a whole number of ticks and times compare exactly.
+// The eye-contact FSM (paper §4.3, §6.3–6.4) on a virtual timeline: 10 ms ticks
+// so every duration of the paper (60 s, 4 s, 3 s) is a whole number of ticks and times compare exactly.
 // A scripted participant answers one chosen action after a latency and gazes for a duration; a
 // scripted PTU finishes motions after 0.5 s and speech after 1 s.
 

@@ -1,4 +1,4 @@
-// Methods as data (SPEC "Behaviour"): the defaults, an M5 from YAML, and errors that name the
+// Methods as data (paper §6.4): the defaults, an M5 from YAML, and errors that name the
 // file, line and key.
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
-// SRM rules (SPEC "Situation recognition"), debouncing (paper §4.2 "30 frames") and the geometry
-// of α, β, θ in the room frame (SPEC "Geometry").
+// SRM rules (paper §4.2), debouncing (paper §4.2 "30 frames") and the geometry
+// of α, β, θ in the room frame (core/geometry.hpp).
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -68,7 +68,7 @@ TEST(SrmRules, ThetaThresholdAndHeadLost) {
     // |β| > 10° with a back-facing body is OFOV, with a facing body UNKNOWN.
     EXPECT_EQ(head_rule(0, 20, sign * 120.0), Situation::OFOV);
   }
-  // Head not visible: OFOV whatever the body says (SPEC: "head not visible to the camera").
+  // Head not visible: OFOV whatever the body says (the head is not visible to the camera).
   EXPECT_EQ(body_rule(0.0), Situation::OFOV);
   EXPECT_EQ(body_rule(179.0), Situation::OFOV);
   // A visible head inside the field of view wins over the body (§4.2: body is the fallback).

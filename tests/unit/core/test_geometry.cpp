@@ -41,7 +41,7 @@ TEST(Geometry, Pose2MapsLocalPointsToRoom) {
 }
 
 TEST(Geometry, Pose3YawPitchConventions) {
-  // SPEC: yaw positive to the left (CCW from above), pitch positive looking up.
+  // The convention: yaw positive to the left (CCW from above), pitch positive looking up.
   const Pose3 head = Pose3::from_ypr({0, 0, 1.2}, deg_to_rad(30), deg_to_rad(10), deg_to_rad(5));
   EXPECT_NEAR(rad_to_deg(head.yaw_rad()), 30.0, 1e-9);
   EXPECT_NEAR(rad_to_deg(head.pitch_rad()), 10.0, 1e-9);

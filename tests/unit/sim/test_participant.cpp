@@ -1,5 +1,5 @@
 // VirtualParticipant: determinism, the scripted situations, and the response statistics the
-// paper's tables give (SPEC "The virtual participant").
+// paper's tables give (docs/simulation.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

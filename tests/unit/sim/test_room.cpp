@@ -46,7 +46,7 @@ TEST(SimRoom, AlphaBetaThetaFollowTheSrmConventions) {
   EXPECT_NEAR(rad_to_deg(room.alpha_rad(head, kPi / 2)), 0.0, 1e-9);
   EXPECT_NEAR(rad_to_deg(room.theta_rad({0.0, 0.0, kPi})), 90.0, 1e-9);
   EXPECT_NEAR(room.beta_rad(head, deg_to_rad(5.0)), deg_to_rad(5.0), 1e-12);
-  // Field of view from α: the SPEC's bands.
+  // Field of view from α: the SRM's bands.
   EXPECT_EQ(room.field_of_view(head, deg_to_rad(90.0 - 9.0)), Situation::CFOV);
   EXPECT_EQ(room.field_of_view(head, deg_to_rad(90.0 - 11.0)), Situation::NPFOV);
   EXPECT_EQ(room.field_of_view(head, deg_to_rad(90.0 + 69.0)), Situation::NPFOV);

@@ -7,8 +7,8 @@ eyecontact_test(test_tracking
   DEPENDS eyecontact::tracking ${OpenCV_LIBS}
   TIMEOUT 300)
 
-# The same tracker on scans from the URG emulator (RoomScene noise, SCIP codec): the README's
-# per-scenario RMS errors.
+# The same tracker on scans from the URG emulator (RoomScene noise, SCIP codec): the
+# per-scenario RMS errors of docs/performance.md.
 eyecontact_test(test_btm_scenarios
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_btm_scenarios.cpp
   DEPENDS eyecontact::tracking eyecontact::devices

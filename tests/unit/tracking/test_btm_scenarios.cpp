@@ -1,7 +1,7 @@
 // BTM accuracy on the URG emulator's scenes (issue 4 "Done when"): scans come from the emulated
 // sensor (RoomScene with the datasheet noise and mm quantisation, SCIP 2.0 MD blocks, the driver's
-// codec). Each scenario runs over several seeds; the RMS errors printed here are the README's
-// table. Errors are counted only where the contour is visible (not hidden behind another body)
+// codec). Each scenario runs over several seeds; the RMS errors printed here are the table of
+// docs/performance.md. Errors are counted only where the contour is visible (not hidden behind another body)
 // and after the first second (birth and convergence).
 #include <gtest/gtest.h>
 
@@ -204,7 +204,7 @@ TEST(BtmScenarios, TwoPeoplePassing) {
   EXPECT_EQ(e.missing, 0);
   EXPECT_LE(e.rms_pos_m, 0.03);
   // Issue 4's target is 5°; side on to the laser (both walk along y) only the shoulder's end is
-  // seen, where a turn and a sideways step look alike. Measured 5.3° (README): the target is not
+  // seen, where a turn and a sideways step look alike. Measured 5.3° (docs/performance.md): the target is not
   // met here, and this bound keeps it from getting worse.
   EXPECT_LE(e.rms_theta_rad, deg_to_rad(6.0));
 }

@@ -91,7 +91,7 @@ TEST(CameraStream, AStreamTheServicesIpPolicyRefusesIsNamedInTheWarning) {
   EXPECT_EQ(ip_policy_refusal("http://127.0.0.1:8080/v", 200ms, &refuse_as_the_ip_policy),
             "connect to 127.0.0.1:8080 (from http://127.0.0.1:8080/v): blocked by the service's IP "
             "policy (IPAddressAllow); run `eyecontact service-network` and install its drop-in "
-            "(README \"Running it as a service\")");
+            "(docs/operations.md, \"The network\")");
   EXPECT_EQ(ip_policy_refusal("rtsp://127.0.0.1/s", 200ms, &refuse_as_a_closed_port), "");
   EXPECT_EQ(ip_policy_refusal("udp://127.0.0.1:1234", 200ms, &refuse_as_the_ip_policy), "");
   EXPECT_EQ(ip_policy_refusal("/dev/video0", 200ms, &refuse_as_the_ip_policy), "");

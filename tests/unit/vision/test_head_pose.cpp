@@ -1,5 +1,5 @@
 // Pose geometry without images: landmarks projected from the generic face at a known pose must
-// give that pose back, with the SPEC's signs; the frame conversions agree with each other.
+// give that pose back, with the project's signs (vision/types.hpp); the frame conversions agree with each other.
 #include <gtest/gtest.h>
 
 

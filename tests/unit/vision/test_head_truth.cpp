@@ -49,7 +49,7 @@ Eigen::Matrix3d marker_for_head(const HeadPose& head, const Eigen::Matrix3d& off
 
 TEST(ArucoMarkerTracker, RecoversRenderedMarkerPoses) {
   // A 10 cm marker at 0.6 m (≈90 px): a single marker's rotation is at its weakest when it
-  // faces the camera (README "Vision": prefer a ChArUco board on the headband).
+  // faces the camera (docs/vision.md: prefer a ChArUco board on the headband).
   ArucoMarkerTracker tracker(ArucoOptions{cv::aruco::DICT_4X4_50, 0, 0.10});
   for (double yaw : {-50.0, -30.0, 0.0, 20.0, 45.0}) {
     SCOPED_TRACE(yaw);

@@ -58,7 +58,7 @@ std::unique_ptr<FaceAnalyzer> Photos::analyzer_;
 
 // The four clean portraits, each with a bound on its single-frame pitch noise: the SD of the pitch
 // over frames that differ only by camera noise, pinned by PerFramePoseNoiseIsBounded (measured
-// 0.57°, 2.31°, 0.27°, 0.41°; README "Vision"). The dlib predictor is sensitive to its input at
+// 0.57°, 2.31°, 0.27°, 0.41°; docs/vision.md). The dlib predictor is sensitive to its input at
 // the sub-pixel level (a 1 % shift of the box moves grace_hopper's brows by 2–3 px), and the
 // generic-face PnP turns that into pitch. Two single frames of one head therefore differ in pitch
 // by up to ≈2√2 of that SD, which is what single-frame comparisons allow (at least 2.5°); the
@@ -132,7 +132,7 @@ TEST_F(Photos, MirroringNegatesYawAndRollKeepsPitch) {
     cv::Mat flipped;
     cv::flip(img, flipped, 1);
     const FaceResult a = one_face(img), b = one_face(flipped);
-    // Measured (README "Vision"): |Δyaw| ≤ 0.4°, |Δroll| ≤ 0.3°, |Δpitch| ≤ 1.9° (astronaut).
+    // Measured (docs/vision.md): |Δyaw| ≤ 0.4°, |Δroll| ≤ 0.3°, |Δpitch| ≤ 1.9° (astronaut).
     // The landmarks are mirror-averaged (Dlib68Landmarker), so what is left is the detector's
     // box, which moves by 1–2 px under mirroring, and the predictor's pitch noise.
     EXPECT_NEAR(deg(a.pose.yaw_rad), -deg(b.pose.yaw_rad), 1.5);
@@ -242,7 +242,7 @@ TEST_F(Photos, ScaleAndCropLeaveThePoseAlone) {
 TEST_F(Photos, GoldenValues) {
   // Recorded from this pipeline (BlazeFace front 1.2.0, dlib 19.24 sp68 mirror-averaged at
   // ≥ 320 px, canonical mesh, 60° hfov) to catch regressions; they are not ground truth
-  // (README "Vision"). grace_hopper's pitch has 2.4° of per-frame noise: a change anywhere
+  // (docs/vision.md). grace_hopper's pitch has 2.4° of per-frame noise: a change anywhere
   // upstream (even a sub-pixel one) moves it, and the values must then be recorded again.
   const struct {
     std::string path;

@@ -1,7 +1,7 @@
 // Detection recall and false positives of the HDTM/FDM pipeline (FaceAnalyzer::analyze, BlazeFace
 // → dlib 68 → PnP, as the daemon runs it) on every photo of a face that Debian ships, and on face-free photos and video frames. No LFW download exists in Debian; its closest
 // packaged relative is scikit-image's lfw_subset.npy (100 LFW faces and 100 non-face patches,
-// 25×25). Each set prints its numbers (README "Vision" quotes them); the bounds sit just below
+// 25×25). Each set prints its numbers (docs/vision.md quotes them); the bounds sit just below
 // what was measured, so a regression fails and noise does not.
 #include <gtest/gtest.h>
 

@@ -2,9 +2,9 @@
 // PTU positions ↔ radians. The scale comes from what the unit reports for PR/TR (arc-seconds per
 // position), never from a constant: it depends on model, gearing and step mode (B7).
 //
-// Sign (B7, D46-15, flir_ptu #15): positive pan is to the LEFT, i.e. counter-clockwise seen from
+// Sign (docs/protocols.md B7, PTU-D46 manual p. 15, flir_ptu #15): positive pan is to the LEFT, i.e. counter-clockwise seen from
 // above, which is the room frame's positive yaw (core/geometry.hpp) — no sign flip for pan.
-// Tilt: PROTOCOLS does not state the sign; we take positive = up (the geometry's positive pitch)
+// Tilt: the manual does not state the sign; we take positive = up (the geometry's positive pitch)
 // until a hardware check says otherwise.
 
 #include <cstdint>

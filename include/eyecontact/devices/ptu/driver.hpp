@@ -11,7 +11,7 @@
 // Device trouble never throws: it is counted in Stats, logged on the "ptu" logger and answered by
 // resync or reconnection. Only programmer mistakes (a null link) throw, at construction.
 //
-// Host-side safety (SPEC "Hardware facts": the PTU is never commanded outside its limits): every
+// Host-side safety (the PTU is never commanded outside its limits): every
 // position target is clamped to the PN/PX/TN/TX the unit reported and every speed to its PL/PU,
 // TL/TU, before any byte is written. Nothing here is hard-coded from the manual's example unit.
 
@@ -49,7 +49,7 @@ struct PtuDriverOptions {
   Nanos startup_retry = std::chrono::milliseconds(250);
   // `R` recalibration: FLIR home() waits up to 30 s for `!T!T!P!P*` (B7).
   Nanos reset_timeout = std::chrono::seconds(40);
-  // Position feedback: the record needs >= 10 Hz while moving (SPEC events `ptu`), and the
+  // Position feedback: the record needs >= 10 Hz while moving (the `ptu` record, docs/daemon.md), and the
   // motion meter (observations.hpp PtuMeter) wants every sample the line can carry: while the
   // head moves a poll follows the last one's answer after at most this (each poll waits for its
   // reply, so at 9600 bit/s the line itself sets the rate, ≈ 40 Hz). Idle polls only prove the
@@ -65,14 +65,14 @@ struct PtuDriverOptions {
   // Bring-up values (PR, PN, …) are read twice and must agree: a dropped digit must not become
   // a limit.
   bool verify_unit_values = true;
-  // PTU dialogue capture (`ptu.log`, SPEC sessions): appended, one line per direction and line.
+  // PTU dialogue capture (`ptu.log` in the session folder): appended, one line per direction and line.
   std::string capture_path;
   // Set on the unit at each bring-up, both axes (PA/TA, PB/TB; config devices.ptu): 0 keeps
   // what the unit has. A value the unit refuses is logged and the unit's own is kept; the
   // figures used afterwards are always the ones read back.
   double accel_rad_s2 = 0.0;
   double base_speed_rad_s = 0.0;
-  // PA is not on-the-fly (the unit recomputes its ramp tables, "several seconds", D300 p. 23):
+  // PA is not on-the-fly (the unit recomputes its ramp tables, "several seconds", PTU-D300 manual p. 23):
   // its reply may take this long.
   Nanos settings_reply_timeout = std::chrono::seconds(5);
   // Head motions whose reach is checked against the unit at each bring-up (reach.hpp): a

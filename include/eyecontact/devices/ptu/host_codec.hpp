@@ -36,7 +36,7 @@ enum class ReplyKind : std::uint8_t {
   kSuccess,        // `*` or `* <result>` (terse or verbose)
   kFailure,        // `! <message>`: the command was not executed
   kLimitHit,       // asynchronous `!P` / `!T`: an axis ran into a stop (B3)
-  kResetComplete,  // `!T!T!P!P*` after `R` (also `!P!P*`, `!T!T*` for one axis, B7/INDI)
+  kResetComplete,  // `!T!T!P!P*` after `R` (also `!P!P*`, `!T!T*` for one axis, B7 and the INDI driver)
   kUnsolicited,    // a line that is no reply: banner, mode text, junk (Part C #13)
 };
 
@@ -48,7 +48,7 @@ enum class DeviceError : std::uint8_t {
   kIllegalCommand,  // unknown command
   kIllegalArgument, // bad value
   kBusy,            // the unit is initialising
-  kOther,           // e.g. "! Axis Error" (INDI)
+  kOther,           // e.g. "! Axis Error" (the INDI driver)
 };
 inline constexpr std::size_t kDeviceErrorKinds = 6;
 
@@ -88,7 +88,7 @@ struct ReplyCounters {
 // whole stream at once (every decision is made per byte). Never throws on input.
 //
 // Lines end LF (CR stripped) or a bare CR (B3: split on LF, strip CR; MVR ends at CR). Echoed
-// commands in front of a reply are skipped (B3, INDI: `PP * 100`). `!P`/`!T` at the start of a
+// commands in front of a reply are skipped (B3; the INDI driver: `PP * 100`). `!P`/`!T` at the start of a
 // line are reported at once; because a lone `!T`, `!T!T`, `!T!T!P`, `!T!T!P!P` or `!P` may still
 // grow into a reset reply, those are held until the next byte — call flush_pending() when the
 // line goes quiet (read timeout) to get them as limit hits.

@@ -3,7 +3,7 @@
 // by the caller: no I/O, no threads, no clock reads, a seeded RNG for the probabilistic faults.
 // The pty emulator and the lockstep simulation wrap it; tests drive it directly.
 //
-// Behaviour follows PROTOCOLS Part B (B9 checklist); where the manual is silent the choice is
+// Behaviour follows docs/protocols.md Part B (B9 checklist); where the manual is silent the choice is
 // ours and marked "model choice" in model.cpp so a capture from real hardware can overrule it.
 //
 // Threading: none (one owner). Allocation: receive/advance may grow the output string (capped at
@@ -71,7 +71,7 @@ struct Params {
   // Faults::startup_busy, power-up calibration instead answers each whole command with
   // `! Busy: initializing` (still running none of them).
   Nanos power_up_homing = Nanos{0};
-  // FLIR v3 style banner at power-on (B7, INDI): the lines, then `Initializing...` whose `*`
+  // FLIR v3 style banner at power-on (B7, the INDI driver): the lines, then `Initializing...` whose `*`
   // arrives when calibration ends.
   bool power_up_banner = false;
   std::vector<std::string> banner_lines{"", "", "### PAN-TILT CONTROLLER",

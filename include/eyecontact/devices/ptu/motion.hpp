@@ -1,6 +1,6 @@
 #pragma once
-// One axis of the PTU model: a stepper-like trapezoidal profile (PROTOCOLS B9: "base speed,
-// trapezoidal accel, speed bounds"), planned analytically so positions are exact at any time and
+// One axis of the PTU model: a stepper-like trapezoidal profile (docs/protocols.md B9: base
+// speed, trapezoidal acceleration, speed bounds), planned analytically so positions are exact at any time and
 // the model is deterministic whatever the caller's tick rate.
 //
 // Profile: a stepper can start and stop instantly at its base (start-up) speed (PB, D46-22), so

@@ -14,17 +14,18 @@ enum class Axis : std::uint8_t { kPan, kTilt };
 // The axis word of the verbose replies ("Current Pan position is …", B5).
 constexpr std::string_view axis_word(Axis axis) { return axis == Axis::kPan ? "Pan" : "Tilt"; }
 
-// The manual's example unit, a PTU-D46-17 (B7). A driver queries the real values at start-up
+// The manual's example unit, a PTU-D46-17 (B7; "D46 manual" = the PTU-D46 User's Manual v2.14,
+// "D300 manual" = the PTU-D300 manual). A driver queries the real values at start-up
 // (PR/TR, PN/PX/TN/TX, PU/PL, B7 "Always query"); these only seed the emulator's Params.
-inline constexpr double kD46ResolutionArcsecPerPos = 185.1428;  // D46-15, half-step
-inline constexpr std::int32_t kD46PanMinPos = -3090;            // D46-16
-inline constexpr std::int32_t kD46PanMaxPos = 3090;             // D46-16
-inline constexpr std::int32_t kD46TiltMinPos = -907;            // D46-16
-inline constexpr std::int32_t kD46TiltMaxPos = 604;             // D46-16
-inline constexpr std::int32_t kD46UpperSpeedPosS = 2902;        // PU, D46-23
-inline constexpr std::int32_t kD46LowerSpeedPosS = 31;          // PL, D46-23
-inline constexpr std::int32_t kD46BaseSpeedPosS = 1000;         // PB default, D46-22
-inline constexpr std::int32_t kD46AccelPosS2 = 2000;            // PA default, D300 p.23
+inline constexpr double kD46ResolutionArcsecPerPos = 185.1428;  // D46 manual p. 15, half step
+inline constexpr std::int32_t kD46PanMinPos = -3090;            // D46 manual p. 16
+inline constexpr std::int32_t kD46PanMaxPos = 3090;             // D46 manual p. 16
+inline constexpr std::int32_t kD46TiltMinPos = -907;            // D46 manual p. 16
+inline constexpr std::int32_t kD46TiltMaxPos = 604;             // D46 manual p. 16
+inline constexpr std::int32_t kD46UpperSpeedPosS = 2902;        // PU, D46 manual p. 23
+inline constexpr std::int32_t kD46LowerSpeedPosS = 31;          // PL, D46 manual p. 23
+inline constexpr std::int32_t kD46BaseSpeedPosS = 1000;         // PB default, D46 manual p. 22
+inline constexpr std::int32_t kD46AccelPosS2 = 2000;            // PA default, D300 manual p. 23
 
 // Step modes (`WP`/`WT` + a mode letter, D46 p. 29): half step is the factory mode; in full step
 // a position is twice the angle (two half steps), so PR doubles and the limits, counted in
@@ -36,7 +37,7 @@ inline constexpr double kD46FullStepResolutionArcsecPerPos = 2.0 * kD46Resolutio
 
 // What `R` prints when both axes have been re-homed: 9 bytes, no line end of its own (B3).
 inline constexpr std::string_view kResetCompleteBytes = "!T!T!P!P*";
-// Replies end CR LF on real units (B3, INDI captures); the manual writes CR only.
+// Replies end CR LF on real units (B3; the INDI driver's captures); the manual writes CR only.
 inline constexpr std::string_view kLineEnd = "\r\n";
 
 // Every command either side knows. The mnemonic table in protocol.cpp is the single source
@@ -77,7 +78,7 @@ enum class Op : std::uint8_t {
   kHaltPan,            // HP
   kHaltTilt,           // HT
   kReset,              // R
-  kResetModeEnable,    // RE  (B7: mode selectors on the D46; sources disagree, Part D #6)
+  kResetModeEnable,    // RE  (B7: mode selectors on the D46; the manuals and drivers disagree)
   kResetModeDisable,   // RD
   kResetModePan,       // RP
   kResetModeTilt,      // RT

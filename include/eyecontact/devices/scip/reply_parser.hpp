@@ -44,7 +44,7 @@ class Reply {
   std::size_t line_count() const { return count_; }
   ReplyLine line(std::size_t i) const { return lines_[i]; }
   std::size_t bad_sum_lines() const { return bad_sums_; }
-  // VV/II lines whose sum failed: tolerated (A2: the URG-04LX SERI sum may be wrong; Part D.1).
+  // VV/II lines whose sum failed: tolerated (A2: the URG-04LX SERI sum may be wrong; docs/protocols.md Part C).
   std::size_t sum_warnings() const { return warnings_; }
   // Every sum that must hold held. Status codes are for the caller to judge (status()).
   bool intact() const { return status_sum_ok_ && bad_sums_ == 0; }
@@ -115,7 +115,7 @@ class ReplyParser {
   bool skip_line_ = false;  // inside an overlong line: drop until LF
   State state_ = State::kEcho;
   bool info_lines_ = false;  // VV/PP/II: sums exclude the ';' (A2)
-  bool warn_only_ = false;   // VV/II: sum failures are warnings (A2, Part D.1)
+  bool warn_only_ = false;   // VV/II: sum failures are warnings (A2, docs/protocols.md Part C)
   bool has_reply_ = false;
   Reply reply_;
   Stats stats_;

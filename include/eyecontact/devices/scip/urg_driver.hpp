@@ -128,7 +128,7 @@ class UrgDriver final : public LaserSource {
     std::uint64_t garbage_lines = 0;
     std::uint64_t overlong = 0;
     std::uint64_t discarded_bytes = 0;
-    std::uint64_t sum_warnings = 0;         // VV/II sums (tolerated, A2 / Part D.1)
+    std::uint64_t sum_warnings = 0;         // VV/II sums (tolerated, A2 / Part C)
     std::uint64_t hardware_errors = 0;      // replies with 50..97 (A3)
     // clock mapping (Part C #7)
     std::uint64_t timer_wraps = 0;

@@ -39,7 +39,7 @@ logging:                  # the operator log (stderr / journal, and operator.log
   to_file: true           # also write operator.log into the session folder
 
 frames:                   # device poses in the room frame: x forward from the laser, y left,
-                          # yaw counter-clockwise from x (SPEC "Geometry")
+                          # yaw counter-clockwise from x (core/geometry.hpp)
   laser:     {x_m: 0.0, y_m: 0.0, yaw_deg: 0}        # URG-04LX scan centre
   laser_height_m: 1.2                                # scan plane at shoulder height
   camera:    {x_m: 1.5, y_m: 0.0, yaw_deg: 180}      # person-facing camera

@@ -1,4 +1,4 @@
-// Positions ↔ radians from the reported resolution (PROTOCOLS B7).
+// Positions ↔ radians from the reported resolution (docs/protocols.md B7).
 
 #include <gtest/gtest.h>
 

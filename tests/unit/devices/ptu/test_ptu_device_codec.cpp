@@ -1,4 +1,4 @@
-// Device-side (emulator) command tokenizer and reply formatter (PROTOCOLS B2, B3, B5, B9).
+// Device-side (emulator) command tokenizer and reply formatter (docs/protocols.md B2, B3, B5, B9).
 
 #include <gtest/gtest.h>
 

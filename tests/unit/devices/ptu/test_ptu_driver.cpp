@@ -1,6 +1,6 @@
 // PtuDriver against PtuEmulator over real pseudo-terminals (no mocked transport): bring-up
 // through banner and homing, values read from the unit, move timing, clamping (checked on every
-// byte the driver wrote), halt, feedback rate, and the field faults of PROTOCOLS Part C.
+// byte the driver wrote), halt, feedback rate, and the field faults of docs/protocols.md Part C.
 
 #include <gtest/gtest.h>
 
@@ -107,7 +107,7 @@ Sent parse_sent(std::string_view bytes) {
   return s;
 }
 
-// SPEC "Hardware facts": nothing outside the unit's limits is ever sent.
+// Nothing outside the unit's limits is ever sent.
 void expect_all_within(const Sent& sent, const Params& p) {
   int checked = 0;
   for (const auto& c : sent.commands) {

@@ -1,4 +1,4 @@
-// Host-side command encoding: exact bytes (PROTOCOLS B2: lower case, one trailing space).
+// Host-side command encoding: exact bytes (docs/protocols.md B2: lower case, one trailing space).
 
 #include <gtest/gtest.h>
 

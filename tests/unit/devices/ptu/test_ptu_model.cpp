@@ -1,5 +1,5 @@
 // PtuModel, driven and observed only through bytes: the device side as the emulator uses it,
-// the host side (ReplyParser) as the driver will (PROTOCOLS B3–B9, Part C #11–13).
+// the host side (ReplyParser) as the driver will (docs/protocols.md B3–B9 and Part C).
 
 #include <gtest/gtest.h>
 
@@ -264,7 +264,7 @@ TEST(PtuModel, SpeedChangesOnTheFly) {
   rig.send_raw("ps2000 ");
   rig.run_for(1s);
   EXPECT_NEAR(rig.model.velocity_pos_s(Axis::kPan), 2000.0, 1.0);
-  rig.send_raw("pd-1000 ");  // delta speed (D300-22)
+  rig.send_raw("pd-1000 ");  // delta speed (PTU-D300 manual p. 22)
   EXPECT_EQ(rig.query("ps "), 1000.0);
   rig.run_for(600ms);
   EXPECT_NEAR(rig.model.velocity_pos_s(Axis::kPan), 1000.0, 1.0);

@@ -1,4 +1,4 @@
-// The trapezoidal axis profile against closed-form kinematics (PROTOCOLS B6, B9).
+// The trapezoidal axis profile against closed-form kinematics (docs/protocols.md B6, B9).
 
 #include <gtest/gtest.h>
 

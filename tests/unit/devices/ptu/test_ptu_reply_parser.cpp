@@ -1,4 +1,4 @@
-// Host-side reply parser on every example string of PROTOCOLS B3/B5/B7, echo captures, async
+// Host-side reply parser on every example string of docs/protocols.md B3/B5/B7, echo captures, async
 // prefixes, banners and garbage (Part C #13), and chunking independence.
 
 #include <gtest/gtest.h>
@@ -55,7 +55,7 @@ TEST(PtuReplyParser, VerboseStringsOfB5TakeTheFirstNumber) {
   expect_success("* Current Pan position is -500", -500.0);
   expect_success("* Current pan position is 0", 0.0);  // D46-26 lower-case variant
   expect_success("* 185.1428 seconds arc per Pan position", 185.1428);
-  expect_success("* 92.5714 seconds arc per position", 92.5714);  // D300-16 wording
+  expect_success("* 92.5714 seconds arc per position", 92.5714);  // PTU-D300 manual p. 16 wording
   expect_success("* Minimum Pan position is -3090", -3090.0);
   expect_success("* Maximum Pan position is 3090", 3090.0);
   expect_success("* Minimum Tilt position is -907", -907.0);
@@ -160,7 +160,7 @@ TEST(PtuReplyParser, ResetCompletion) {
   ASSERT_EQ(rs.size(), 2U);
   EXPECT_EQ(rs[1].kind, ReplyKind::kSuccess);
   EXPECT_EQ(rs[1].value, 5.0);
-  // FLIR v3 single-axis forms (B7, INDI).
+  // FLIR v3 single-axis forms (B7, the INDI driver).
   const auto rp = parse("!P!P*\r\n");
   ASSERT_EQ(rp.size(), 1U);
   EXPECT_EQ(rp[0].axes, (AxisSet{true, false}));

@@ -264,8 +264,8 @@ TEST(TcpLink, AConnectTheServicesIpPolicyRefusesSaysSoAndNamesWhatToRun) {
   EXPECT_FALSE(link->is_open());
   EXPECT_EQ(link->error(),
             "connect to 127.0.0.1:10940: blocked by the service's IP policy (IPAddressAllow); run "
-            "`eyecontact service-network` and install its drop-in (README \"Running it as a "
-            "service\")");
+            "`eyecontact service-network` and install its drop-in (docs/operations.md, \"The "
+            "network\")");
   // The UrgDriver logs the link's words (tests/unit/devices/scip/test_urg_driver.cpp).
 }
 
