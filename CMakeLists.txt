@@ -73,16 +73,23 @@ if(EYECONTACT_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# Installation (docs "Installing"): binaries, the review tool and its Python package,
-# /etc/eyecontact (the robot config and the per-run session.env), the systemd unit, its user and
-# the udev rules, the BlazeFace model when tools/fetch-models has fetched it. `cpack` (or `cmake --build … --target package`)
-# makes the DEB from the same rules (cmake/Packaging.cmake).
+# Installation (docs/operations.md, "Installing"): binaries, the review tool and its Python
+# package, their manual pages, /etc/eyecontact (the robot config and the per-run session.env),
+# the systemd unit, its user and the udev rules, the BlazeFace model when tools/fetch-models has
+# fetched it. `cpack` (or `cmake --build … --target package`) makes the DEB from the same rules
+# (cmake/Packaging.cmake).
 include(GNUInstallDirs)
 install(TARGETS eyecontactd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET eyecontact)
   install(TARGETS eyecontact RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+# The manual pages, as written (docs/man/); the DEB gzips them (cmake/CompressManPages.cmake).
+install(FILES docs/man/eyecontactd.8 DESTINATION ${CMAKE_INSTALL_MANDIR}/man8)
+if(TARGET eyecontact)
+  install(FILES docs/man/eyecontact.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/tools/eyecontact-review)
+  install(FILES docs/man/eyecontact-review.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
   # The review tool: a launcher in bin/ and its Python package, which the launcher finds at
   # _INSTALLED relative to its own folder (../share/eyecontact/python; with other install dirs
   # the installed launcher is a copy that names theirs).

@@ -1,7 +1,7 @@
 #pragma once
 // Parameters of the BTM (paper §4.2 "Body Tracing Module"). Those the config sets (body.*,
-// frames.laser, sim.seed) take their defaults from core/config.hpp; the rest are the tracker's
-// own constants. Lengths in metres, angles in
+// frames.laser, sim.seed; the `body` section of config/eyecontact.yaml) take their defaults from
+// core/config.hpp; the rest are the tracker's own constants. Lengths in metres, angles in
 // radians, times in seconds; degrees appear only where config meets people.
 
 #include <cstdint>
