@@ -182,6 +182,7 @@ void EyeDisplay::render_slot(Nanos slot) {
     commands_.fetch_add(1, std::memory_order_relaxed);
   }
   const EyePose pose = animator_.pose_at(slot);
+  if (params_.shown != nullptr) params_.shown->publish(EyesShown{slot, pose.closure});
   blinks_.store(animator_.blinks_started(), std::memory_order_relaxed);
   blinking_flag_.store(animator_.blinking(), std::memory_order_relaxed);
 

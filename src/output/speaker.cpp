@@ -219,6 +219,9 @@ void Speaker::speak(const Request& r) {
   } else {
     res.ok = true;
     spoken_.fetch_add(1, std::memory_order_relaxed);
+    const bool sounds = params_.playback || params_.pace_without_playback;
+    if (sounds && params_.heard != nullptr)
+      params_.heard->publish(SpeechHeard{clock_.now(), true, r.seq});
     if (params_.playback) {
       const std::string play_why = play_speech(params_.device, samples_, rate);
       if (play_why.empty()) {
@@ -243,6 +246,8 @@ void Speaker::speak(const Request& r) {
         clock_.sleep_until(std::min(end, now + std::chrono::milliseconds(20)));
       }
     }
+    if (sounds && params_.heard != nullptr)
+      params_.heard->publish(SpeechHeard{clock_.now(), false, r.seq});
     log->info("speech: \"{}\" → {} ({:.2f} s{})", r.text.view(), res.wav_path.view(),
               res.duration_s, res.played ? ", played" : "");
   }

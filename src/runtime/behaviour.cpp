@@ -40,6 +40,8 @@ Behaviour::Behaviour(const Config& config, MethodSpec method, Channels& channels
       records_(records),
       ports_(ports),
       origin_(origin),
+      lockstep_eyes_(output::BlinkParams{config.output.eyes.blink_rate_hz,
+                                         config.output.eyes.blink_duration_s}),
       scratch_(std::make_unique<UtteranceScratch>()) {}
 
 Behaviour::~Behaviour() = default;
@@ -81,15 +83,6 @@ void Behaviour::tick(Nanos now, const WorldSnapshot& world, OperatorOverride op)
   PtuCommand out;
   if (planner_.tick(world.ptu ? &*world.ptu : nullptr, out)) push_ptu(out);
   publish_eyes(now, world);
-  // What the robot is doing, for the people around it (the simulator's participant).
-  RobotActivity a;
-  a.stamp = now;
-  a.acting[0] = planner_.moving() && motion_kind_ == Command::Kind::kHeadTurn;
-  a.acting[1] = planner_.moving() && motion_kind_ == Command::Kind::kHeadShake;
-  a.acting[2] = speaking_seq_ != 0 && speech_done_seq_ < speaking_seq_;
-  a.acting[3] = blink_seq_ != 0 && now < blink_end_;
-  a.pan_rad = world.ptu ? world.ptu->pan_rad : 0.0;
-  channels_.robot.publish(a);
 }
 
 void Behaviour::hold_head(const WorldSnapshot& world) {
@@ -126,10 +119,8 @@ void Behaviour::dispatch(const Command& c, Nanos now) {
     case Command::Kind::kHeadShake:
     case Command::Kind::kAway:
       planner_.start(c);
-      motion_kind_ = c.kind;
       return;
     case Command::Kind::kSay:
-      speaking_seq_ = c.seq;
       if (ports_.speaker == nullptr) return;  // ends on the action timeout
       if (!ports_.speaker->say(c.text, c.seq)) {
         logging::get("speech")->warn("RT #{} not queued (speaker busy)", c.seq);
@@ -148,6 +139,8 @@ void Behaviour::dispatch(const Command& c, Nanos now) {
           pending_speech_seq_ = c.seq;
           pending_speech_end_ = now + from_seconds(r.duration_s);
           write_speech_record(now, r);
+          // The audio it made sounds from now for its duration (none when synthesis failed).
+          if (r.ok) channels_.speech_heard.publish(SpeechHeard{now, true, c.seq});
         }
       }
       return;
@@ -178,6 +171,7 @@ void Behaviour::poll_speech(Nanos now) {
     if (pending_speech_ && now >= pending_speech_end_) {
       speech_done_seq_ = pending_speech_seq_;
       pending_speech_ = false;
+      channels_.speech_heard.publish(SpeechHeard{now, false, pending_speech_seq_});
     }
     return;
   }
@@ -189,7 +183,7 @@ void Behaviour::poll_speech(Nanos now) {
 }
 
 void Behaviour::publish_eyes(Nanos now, const WorldSnapshot& world) {
-  if (ports_.eyes == nullptr) return;
+  if (ports_.eyes == nullptr && !ports_.lockstep) return;
   output::EyeCommand e;
   // The irises look toward the target: its bearing from the head minus where the head points.
   if (world.bodies && world.bodies->count > 0) {
@@ -203,7 +197,13 @@ void Behaviour::publish_eyes(Nanos now, const WorldSnapshot& world) {
   e.blink_seq = blink_seq_;
   e.blink_duration_s = blink_duration_s_;
   e.stamp = blink_start_;
-  ports_.eyes->command(e);
+  if (ports_.eyes != nullptr) {
+    ports_.eyes->command(e);
+    return;
+  }
+  // Lockstep has no eye display: the frame it would show now, from the display's own animator.
+  lockstep_eyes_.apply(e);
+  channels_.eyes_shown.publish(EyesShown{now, lockstep_eyes_.pose_at(now).closure});
 }
 
 }  // namespace eyecontact

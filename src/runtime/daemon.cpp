@@ -333,6 +333,8 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
   Components components = rig.components();
   components.body_tracker = &tracker;
   components.srm = &srm;
+  Pipeline pipeline(cfg.queues, components, session_clock, records.get(), origin,
+                    from_seconds(1.0 / cfg.loop.rate_hz));
   std::unique_ptr<output::Speaker> speaker;
   std::unique_ptr<output::EyeDisplay> eyes;
   try {
@@ -343,6 +345,7 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
     sp.playback = cfg.output.speech.playback && mode.speech_in_real_time;
     sp.device = cfg.output.speech.device;
     sp.pace_without_playback = mode.speech_in_real_time;
+    sp.heard = &pipeline.channels().speech_heard;  // what a simulated lab's participant hears
     speaker = std::make_unique<output::Speaker>(sp, steady);
     speaker->start();
   } catch (const std::exception& e) {
@@ -363,11 +366,10 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
     ep.fps = cfg.output.eyes.fps;
     ep.display = cfg.output.eyes.display;
     if (cfg.output.eyes.record_video) ep.video_path = (folder / "eyes.avi").string();
+    ep.shown = &pipeline.channels().eyes_shown;  // what a simulated lab's participant sees
     eyes = std::make_unique<output::EyeDisplay>(ep, steady);
     eyes->start();
   }
-  Pipeline pipeline(cfg.queues, components, session_clock, records.get(), origin,
-                    from_seconds(1.0 / cfg.loop.rate_hz));
   rig.attach(pipeline.channels(), records.get(), origin);  // the FDM or the virtual participant
   if (!mode.lockstep) pipeline.start_threads();
   log->info("session {} ({}, {}{}), folder {}", session_id, to_string(info.condition),

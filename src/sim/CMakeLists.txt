@@ -4,7 +4,7 @@
 # LockstepRig (in-process models, virtual clock). behaviour for the SRM's rules and the action
 # names (one concept, one name); runtime for the Rig seam.
 eyecontact_module(sim
-  SOURCES room.cpp participant.cpp sensors.cpp fault_plan.cpp lab.cpp sim_world.cpp
+  SOURCES room.cpp participant.cpp sensors.cpp fault_plan.cpp lab.cpp perception.cpp sim_world.cpp
           fault_injector.cpp emulated_rig.cpp lockstep_rig.cpp
   DEPENDS eyecontact::core eyecontact::devices eyecontact::behaviour eyecontact::vision
           eyecontact::runtime)

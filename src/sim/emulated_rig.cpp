@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "eyecontact/devices/ptu/conversions.hpp"
 #include "eyecontact/devices/ptu/driver.hpp"
 #include "eyecontact/devices/ptu/emulator.hpp"
 #include "eyecontact/devices/scip/urg_driver.hpp"
@@ -30,6 +31,14 @@ EmulatedRig::EmulatedRig(const Config& c, const std::filesystem::path& folder, C
   pe.link_path = ptu_port;
   pe.params = sim::lab_ptu_params(c);
   ptu_emulator_ = std::make_unique<ptu::PtuEmulator>(pe, clock);
+  // The participant sees the emulated unit's head move, not what the driver was told.
+  const double rad_per_pos =
+      ptu::AxisScale::from_arcsec_per_pos(pe.params.pan.resolution_arcsec_per_pos).rad_per_pos;
+  world_->watch_ptu([emulator = ptu_emulator_.get(), rad_per_pos](Nanos) {
+    double pos = 0.0, vel = 0.0;
+    emulator->state_now(ptu::Axis::kPan, pos, vel);
+    return PanReading{pos * rad_per_pos, vel * rad_per_pos};
+  });
   // The robot's drivers on the emulators' ptys, opened as the robot opens its ports.
   DeviceDrivers::Line laser{DeviceDrivers::open_port(laser_port, c.devices.laser.baud, "laser"),
                             laser_port, &clock};
@@ -66,7 +75,7 @@ std::string EmulatedRig::describe() const {
 }
 
 void EmulatedRig::attach(Channels& channels, RecordSink* records, Nanos origin) {
-  world_->attach(channels.robot, channels.gaze, records, origin);
+  world_->attach(channels.speech_heard, channels.eyes_shown, channels.gaze, records, origin);
   if (!faults_.empty() && !injector_) {
     injector_ = std::make_unique<FaultInjector>(std::move(faults_), laser_emulator_.get(),
                                                 ptu_emulator_.get(), clock_, origin, records);

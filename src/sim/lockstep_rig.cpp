@@ -1,5 +1,6 @@
 #include "eyecontact/sim/lockstep_rig.hpp"
 
+#include "eyecontact/devices/ptu/conversions.hpp"
 #include "eyecontact/devices/ptu/driver.hpp"
 #include "eyecontact/devices/ptu/model.hpp"
 #include "eyecontact/devices/scip/urg_driver.hpp"
@@ -23,6 +24,15 @@ LockstepRig::LockstepRig(const Config& c, const std::filesystem::path& folder) {
   um.boot_time = clock_.now();
   urg_model_ = std::make_unique<scip::UrgModel>(um, *scene_);
   ptu_model_ = std::make_unique<ptu::PtuModel>(sim::lab_ptu_params(c), ptu::Faults{}, clock_.now());
+  // The participant sees the model's head move (run up to the frame's time first).
+  const double rad_per_pos = ptu::AxisScale::from_arcsec_per_pos(
+                                 ptu_model_->params().pan.resolution_arcsec_per_pos)
+                                 .rad_per_pos;
+  world_->watch_ptu([model = ptu_model_.get(), rad_per_pos](Nanos now) {
+    model->advance(now);
+    return PanReading{model->position_pos(ptu::Axis::kPan) * rad_per_pos,
+                      model->velocity_pos_s(ptu::Axis::kPan) * rad_per_pos};
+  });
   DeviceDrivers::Line laser{
       std::make_unique<serial::ModelLink<scip::UrgModel>>(*urg_model_, laser_clock_, kLaserName),
       kLaserName, &laser_clock_};
@@ -65,7 +75,7 @@ std::string LockstepRig::describe() const {
 }
 
 void LockstepRig::attach(Channels& channels, RecordSink* records, Nanos origin) {
-  world_->attach(channels.robot, channels.gaze, records, origin);
+  world_->attach(channels.speech_heard, channels.eyes_shown, channels.gaze, records, origin);
 }
 
 void LockstepRig::stop() {

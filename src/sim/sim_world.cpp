@@ -1,6 +1,7 @@
 #include "eyecontact/sim/sim_world.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -20,9 +21,10 @@ SimWorld::SimWorld(const Config& config, SharedScene& scene, Clock& clock)
       clock_(clock),
       frame_(from_seconds(1.0 / config.loop.rate_hz)) {}
 
-void SimWorld::attach(LatestBox<RobotActivity>& robot, LatestBox<GazeObservation>& gaze,
-                      RecordSink* records, Nanos origin) {
-  robot_ = &robot;
+void SimWorld::attach(LatestBox<SpeechHeard>& speech, LatestBox<EyesShown>& eyes,
+                      LatestBox<GazeObservation>& gaze, RecordSink* records, Nanos origin) {
+  speech_ = &speech;
+  eyes_ = &eyes;
   gaze_ = &gaze;
   records_ = records;
   origin_ = origin;
@@ -41,10 +43,23 @@ bool SimWorld::read(HeadObservation& out, std::chrono::milliseconds timeout) {
   if (next_frame_ > now) clock_.sleep_until(next_frame_);
   const Nanos stamp = next_frame_;
   next_frame_ += frame_;
-  if (robot_ != nullptr) robot_->take(activity_);
+  // What the robot's devices did, as the participant perceives it.
+  const PanReading head = ptu_view_ ? ptu_view_(stamp) : PanReading{};
+  if (speech_ != nullptr) speech_->take(heard_);
+  if (eyes_ != nullptr) eyes_->take(shown_);
+  sim::RobotOutputs seen_robot;
+  seen_robot.now = stamp;
+  seen_robot.pan_rad = head.pan_rad;
+  seen_robot.pan_velocity_rad_s = head.velocity_rad_s;
+  const Pose2& mr = room_.params().robot_head;
+  const Eigen::Vector3d person = participant_.state().head_position();
+  seen_robot.participant_pan_rad =
+      angle_diff(std::atan2(person.y() - mr.y_m, person.x() - mr.x_m), mr.yaw_rad);
+  seen_robot.speech_sounding = heard_.sounding;
+  seen_robot.lid_closure = shown_.lid_closure;
   sim::ParticipantInput in;
-  for (std::size_t i = 0; i < 4; ++i) in.acting[i] = activity_.acting[i];
-  in.robot_head_yaw_rad = room_.robot_head_yaw_rad(activity_.pan_rad);
+  in.acting = perception_.perceive(seen_robot);
+  in.robot_head_yaw_rad = room_.robot_head_yaw_rad(head.pan_rad);
   const double dt_s = to_seconds(frame_);
   // The participant sees the robot face them when the head points at their head.
   in.robot_faces_participant =
@@ -56,7 +71,7 @@ bool SimWorld::read(HeadObservation& out, std::chrono::milliseconds timeout) {
   if (gaze_ != nullptr) {
     GazeObservation g;
     g.stamp = stamp;
-    g.crossing = fdm_.frontal_face(truth, activity_.pan_rad);
+    g.crossing = fdm_.frontal_face(truth, head.pan_rad);
     g.confidence = g.crossing ? 1.0 : 0.0;
     gaze_->publish(g);
   }

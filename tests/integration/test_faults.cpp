@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -363,6 +364,70 @@ TEST(Faults, PtuUnplugSilenceAndGarbageHaltTheHeadAndTheLadderWaits) {
 double seconds_between(std::chrono::steady_clock::time_point a,
                        std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
+}
+
+// The participant perceives the robot through its devices alone: a PTU that is out when the
+// head turn starts (unplugged, or silent: the command goes into the void) moves no head, so a
+// participant who always answers a head turn does not answer — until the unit is back and the
+// resumed turn really moves the head. (A participant who reacted to what the behaviour intended
+// would answer within about a second of the turn's start.)
+TEST(Faults, APtuThatIsOutDuringTheHeadTurnIsNoStimulus) {
+  struct Run {
+    std::string fault;
+    std::shared_ptr<test_support::TempDir> dir = std::make_shared<test_support::TempDir>();
+    std::unique_ptr<Process> p;
+  };
+  std::vector<Run> runs(2);
+  runs[0].fault = "ptu:unplug@2.7+4";
+  runs[1].fault = "ptu:silence@2.7+4";
+  for (Run& r : runs) {
+    const std::string cfg = r.dir->path() + "/ht.yaml";
+    std::ofstream out(cfg);
+    out << "session: {log_dir: logs, observe_s: 3}\n"
+        << "output:\n  eyes: {display: none}\n  speech: {playback: false}\n"
+        << "sim:\n  homing_s: 0.2\n  situation: NPFOV\n  response:\n";
+    for (const char* a : {"ht", "hs", "rt", "blink"})
+      for (const char* f : {"cfov", "npfov", "fpfov", "ofov"})
+        out << "    " << a << "_" << f << ": " << (std::string(a) == "ht" ? 1 : 0) << "\n";
+    out.close();
+    r.p = std::make_unique<Process>(
+        kDaemon, std::vector<std::string>{"--config", cfg, "--sim", "--condition", "M1", "--seed",
+                                          "3", "--session", "s", "--duration", "16",
+                                          "--sim-fault", r.fault},
+        std::map<std::string, std::string>{}, r.dir->path());
+  }
+  for (Run& r : runs) {
+    ASSERT_EQ(r.p->wait_exit(120s), 0) << r.fault << ": " << r.p->err();
+    Session s;
+    s.dir = r.dir;
+    s.folder = fs::path(r.dir->path()) / "logs" / "s";
+    s.ev = read_events(s.folder / "events.jsonl");
+    const double back = sim_fault_time(s, "ptu", r.fault.substr(4, r.fault.find('@') - 4), "end");
+    // The head turn started while the unit was out (or the hold caught it first: then no HT
+    // started before the unit was back, and nothing could be perceived anyway).
+    const auto ht = first_after(s, "action", 0.0, [](const json& e) {
+      return e["action"] == "HT" && e["phase"] == "start";
+    });
+    ASSERT_TRUE(ht) << r.fault << ": no head turn at all";
+    // The participant did not answer before the head could move: every truth record up to the
+    // unit's return shows them viewing the paintings.
+    for (const auto& e : of_type(s, "truth")) {
+      if (e["t"].get<double>() > back) break;
+      ASSERT_EQ(e["phase"], "viewing") << r.fault << ": the participant answered a head that did "
+                                       << "not move (HT at " << ht->at("t") << "): " << e.dump();
+    }
+    // Once the unit is back the turn moves the head and they answer it.
+    const auto episode = first_after(s, "episode", 0.0, [](const json&) { return true; });
+    ASSERT_TRUE(episode) << r.fault;
+    EXPECT_EQ(episode->at("outcome"), "success") << r.fault << ": " << episode->dump();
+    EXPECT_EQ(episode->at("response_action"), "HT") << episode->dump();
+    const auto answer = first_after(s, "truth", back, [](const json& e) {
+      return e["phase"] != "viewing";
+    });
+    ASSERT_TRUE(answer) << r.fault;
+    std::cout << r.fault << ": HT started at " << ht->at("t") << " s, the unit back at " << back
+              << " s, the participant answered at " << answer->at("t") << " s\n";
+  }
 }
 
 TEST(Faults, AVanishedCameraIsAFaultRecordAndTheDaemonCarriesOn) {

@@ -65,12 +65,18 @@ struct GazeObservation {
   double confidence = 0.0;
 };
 
-// What the robot is doing, as the people around it could notice (the simulator's participant
-// reacts to it): which attention actions run (indexed HT, HS, RT, BLINK) and where the head is.
-struct RobotActivity {
+// What the robot's outputs actually did, each reported by its own device (the virtual
+// participant perceives these, never what the behaviour intended; the head's motion it reads
+// from the PTU itself). The speaker: its audio started sounding (or stopped) at `stamp`.
+struct SpeechHeard {
   Nanos stamp{0};
-  bool acting[4] = {false, false, false, false};
-  double pan_rad = 0.0;  // measured
+  bool sounding = false;
+  std::uint32_t seq = 0;  // the utterance (the FSM's command seq)
+};
+// The eye display: the frame shown at `stamp`, by its eyelid closure (0 open … 1 closed).
+struct EyesShown {
+  Nanos stamp{0};
+  double lid_closure = 0.0;
 };
 
 // What the loop asks of the pan-tilt unit.

@@ -26,6 +26,7 @@
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/latest_box.hpp"
+#include "eyecontact/core/observations.hpp"
 #include "eyecontact/output/eye_animator.hpp"
 #include "eyecontact/output/eye_renderer.hpp"
 
@@ -42,6 +43,8 @@ struct EyeDisplayParams {
   std::string display = "none";        // config output.eyes.display: ":0", or none
   std::string video_path;              // empty = no recording; e.g. <session>/eyes.avi
   std::string window_name = "eyecontact eyes";
+  // Where each rendered frame's eyelid closure is reported (the eyes as shown). Null: nowhere.
+  LatestBox<EyesShown>* shown = nullptr;
 };
 
 struct EyeDisplayStats {

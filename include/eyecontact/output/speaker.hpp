@@ -25,6 +25,8 @@
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/doorbell.hpp"
+#include "eyecontact/core/latest_box.hpp"
+#include "eyecontact/core/observations.hpp"
 #include "eyecontact/core/spsc_queue.hpp"
 
 namespace eyecontact::output {
@@ -53,6 +55,9 @@ struct SpeakerParams {
   // duration), so that the wait for a response starts at the same moment with or without a
   // speaker. Sleeps on the Clock: leave it off with a VirtualClock that someone else advances.
   bool pace_without_playback = true;
+  // Where the speaker says when its audio starts and stops sounding (played or paced; not when
+  // neither: then whoever synthesises in lockstep reports it). Null: nobody listens.
+  LatestBox<SpeechHeard>* heard = nullptr;
 };
 
 struct UtteranceResult {

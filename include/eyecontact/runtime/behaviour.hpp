@@ -18,6 +18,7 @@
 #include "eyecontact/behaviour/srm.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/record_sink.hpp"
+#include "eyecontact/output/eye_animator.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
 
 namespace eyecontact {
@@ -77,8 +78,7 @@ class Behaviour {
   Nanos blink_start_{0};
   std::uint64_t ptu_dropped_ = 0;
   bool halted_in_hold_ = false;  // a halt went to the PTU during this hold
-  Command::Kind motion_kind_ = Command::Kind::kAway;
-  std::uint32_t speaking_seq_ = 0;
+  output::EyeAnimator lockstep_eyes_;  // the eyes as shown, in lockstep (no eye display there)
   std::unique_ptr<struct UtteranceScratch> scratch_;
 };
 

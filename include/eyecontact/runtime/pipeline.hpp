@@ -48,7 +48,9 @@ struct Channels {
   SpscQueue<PtuCommand> ptu_commands;      // loop -> ptu-driver
   LatestBox<PtuState> ptu_state;           // ptu-driver -> loop
   LatestBox<GazeObservation> gaze;         // camera-capture (FDM) or the simulator -> loop
-  LatestBox<RobotActivity> robot;          // loop -> the simulator (what the robot does)
+  // What the robot's outputs did, for the people around it (a simulated lab's participant):
+  LatestBox<SpeechHeard> speech_heard;     // speaker (lockstep: the loop) -> the simulator
+  LatestBox<EyesShown> eyes_shown;         // eye display (lockstep: the loop) -> the simulator
 
   Doorbell particle_filter_bell;  // rung when a scan is queued
   Doorbell srm_bell;              // rung when bodies or heads are queued

@@ -1,14 +1,16 @@
 #pragma once
-// The simulated lab around the daemon in `--sim` (issue 7): the virtual participant of
-// src/sim stepped at the camera rate on the camera-capture thread, as the daemon's HeadSource.
-// Each frame it reads what the robot does (Channels::robot: the running actions and the measured
-// pan, published by the loop), steps the participant, moves their body in the URG emulator's
+// The simulated lab around the daemon in `--sim`: the virtual participant stepped at the camera
+// rate on the camera-capture thread, as the daemon's HeadSource. Each frame it perceives what
+// the robot's devices did (sim/perception.hpp: the PTU's own position and velocity, the
+// speaker's audio, the eye display's frames — never the behaviour's intentions), steps the
+// participant, moves their body in the URG emulator's
 // scene (so the laser driver parses real SCIP frames of them), returns the head tracker's view of
 // their head (≈ 3° error, lost beyond ±90°; encoded as an ECHEAD datagram and parsed by the UDP
 // input's receiver, the path of an external tracker) and publishes the FDM's verdict (Channels::gaze).
 // `truth` records (10 Hz) keep the participant's real pose and gaze for later comparison.
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <mutex>
 
@@ -18,6 +20,7 @@
 #include "eyecontact/core/record_sink.hpp"
 #include "eyecontact/devices/scip/urg_emulator.hpp"
 #include "eyecontact/sim/participant.hpp"
+#include "eyecontact/sim/perception.hpp"
 #include "eyecontact/sim/room.hpp"
 #include "eyecontact/sim/sensors.hpp"
 #include "eyecontact/vision/head_datagram.hpp"
@@ -43,13 +46,23 @@ class SharedScene final : public scip::RangeSource {
   scip::RoomScene scene_;
 };
 
+// The PTU as the participant sees it move: its pan from pan zero and pan velocity at `now`, read
+// from the unit itself (the emulator's or the in-process model's state, not the driver's view).
+struct PanReading {
+  double pan_rad = 0.0;
+  double velocity_rad_s = 0.0;
+};
+using PtuView = std::function<PanReading(Nanos now)>;
+
 class SimWorld final : public HeadSource {
  public:
   SimWorld(const Config& config, SharedScene& scene, Clock& clock);
-  // Before the threads start: where to read the robot's activity and publish the FDM, and where
-  // the truth records go (session time from `origin`).
-  void attach(LatestBox<RobotActivity>& robot, LatestBox<GazeObservation>& gaze,
-              RecordSink* records, Nanos origin);
+  // The lab's PTU (before the threads start); without one the head stays at pan zero.
+  void watch_ptu(PtuView view) { ptu_view_ = std::move(view); }
+  // Before the threads start: what the speaker and the eye display report, where to publish
+  // the FDM's verdict, and where the truth records go (session time from `origin`).
+  void attach(LatestBox<SpeechHeard>& speech, LatestBox<EyesShown>& eyes,
+              LatestBox<GazeObservation>& gaze, RecordSink* records, Nanos origin);
 
   // One camera frame: waits for its time, steps the world, returns the head observation.
   bool read(HeadObservation& out, std::chrono::milliseconds timeout) override;
@@ -72,11 +85,15 @@ class SimWorld final : public HeadSource {
   Nanos frame_;
   Nanos next_frame_{0};
   bool started_ = false;
-  LatestBox<RobotActivity>* robot_ = nullptr;
+  PtuView ptu_view_;
+  LatestBox<SpeechHeard>* speech_ = nullptr;
+  LatestBox<EyesShown>* eyes_ = nullptr;
   LatestBox<GazeObservation>* gaze_ = nullptr;
   RecordSink* records_ = nullptr;
   Nanos origin_{0};
-  RobotActivity activity_;
+  SpeechHeard heard_;
+  EyesShown shown_;
+  sim::RobotPerception perception_;
   std::array<scip::SceneEllipse, 2> people_{};
   int frames_ = 0;
 };

@@ -63,6 +63,13 @@ double PtuEmulator::position_pos(Axis axis) const {
   return model_.position_pos(axis);
 }
 
+void PtuEmulator::state_now(Axis axis, double& position_pos, double& velocity_pos_s) {
+  std::lock_guard lock(mutex_);
+  model_.advance(elapsed());
+  position_pos = model_.position_pos(axis);
+  velocity_pos_s = model_.velocity_pos_s(axis);
+}
+
 bool PtuEmulator::moving(Axis axis) const {
   std::lock_guard lock(mutex_);
   return model_.moving(axis);

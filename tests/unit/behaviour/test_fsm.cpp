@@ -26,7 +26,7 @@ constexpr Nanos kTick = 10ms;
 // The tests' room: the robot head at (1.5, 1) facing −x (pan zero), the target at the origin
 // (not the config's default room: the expected pans below are worked out for this one).
 FsmParams test_params() {
-  FsmParams p = test_params();
+  FsmParams p;
   p.robot_head = Pose2{1.5, 1.0, kPi};
   return p;
 }

@@ -6,6 +6,7 @@ eyecontact_test(test_sim
     ${CMAKE_CURRENT_SOURCE_DIR}/test_sensors.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_fault_plan.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_params.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_perception.cpp
   DEPENDS eyecontact::sim eyecontact::tracking
   TIMEOUT 300)
 

@@ -64,6 +64,9 @@ class PtuEmulator {
   // Observers (locked copies).
   ModelStats model_stats() const;
   double position_pos(Axis axis) const;
+  // The unit's position and velocity (positions, positions/s) now: the model is run up to the
+  // present first, so this is where the head physically is, whatever the host last heard.
+  void state_now(Axis axis, double& position_pos, double& velocity_pos_s);
   bool moving(Axis axis) const;
   std::string received() const;  // every byte the host sent, when record_input
   std::uint64_t unplugs() const { return unplugs_.load(); }
