@@ -24,6 +24,19 @@ if(NOT EYECONTACT_SIM)
 endif()
 set(EYECONTACT_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
 
+# ccache, when installed (tools/install-deps installs it): the build trees of one checkout share
+# its cache (paths taken relative to the checkout, the build folder not hashed), so the robot-only
+# tree (preset robot) compiles little of what the release tree compiled already.
+option(EYECONTACT_CCACHE "Compile through ccache when it is installed" ON)
+if(EYECONTACT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(EYECONTACT_CCACHE_PROGRAM ccache)
+  find_program(EYECONTACT_ENV_PROGRAM env)
+  if(EYECONTACT_CCACHE_PROGRAM AND EYECONTACT_ENV_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${EYECONTACT_ENV_PROGRAM} CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+        CCACHE_NOHASHDIR=true ${EYECONTACT_CCACHE_PROGRAM})
+  endif()
+endif()
+
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

@@ -17,7 +17,7 @@ namespace eyecontact::apps {
 
 bool simulation_built() { return EYECONTACT_SIM != 0; }
 
-int run_daemon(const DaemonOptions& o, const std::vector<std::string>& sim_faults) {
+int run_daemon(const DaemonOptions& o, [[maybe_unused]] const std::vector<std::string>& sim_faults) {
   if (o.sim && !simulation_built()) {
     std::cerr << "eyecontactd: --sim: this eyecontactd is built for the robot only "
                  "(EYECONTACT_SIM=OFF)\n";
