@@ -19,7 +19,7 @@
 #include "eyecontact/devices/ptu/driver.hpp"
 #include "eyecontact/output/eye_display.hpp"
 #include "eyecontact/output/speaker.hpp"
-#include "eyecontact/runtime/behaviour.hpp"
+#include "eyecontact/runtime/behaviour_shell.hpp"
 #include "eyecontact/runtime/daemon_tick.hpp"
 #include "eyecontact/runtime/rig.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
@@ -399,7 +399,7 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
   TickLoop loop(session_clock, {from_seconds(1.0 / cfg.loop.rate_hz),
                                 from_seconds(cfg.loop.overrun_warn_interval_s)});
   Session session(info, pipeline.channels(), *records, origin);
-  Behaviour behaviour(cfg, setup.method, pipeline.channels(), *records,
+  BehaviourShell behaviour(cfg, setup.method, pipeline.channels(), *records,
                       BehaviourPorts{speaker.get(), eyes.get(), mode.lockstep}, origin);
   session.attach(&behaviour);
   {

@@ -1,7 +1,7 @@
 #include "eyecontact/runtime/session.hpp"
 
 #include "eyecontact/core/record.hpp"
-#include "eyecontact/runtime/behaviour.hpp"
+#include "eyecontact/runtime/behaviour_shell.hpp"
 #include "eyecontact/runtime/signals.hpp"
 
 namespace eyecontact {

@@ -5,6 +5,10 @@
 #include <cstdint>
 
 #include "eyecontact/devices/ptu/conversions.hpp"
+#include "eyecontact/devices/ptu/driver.hpp"
+#include "eyecontact/devices/scip/urg_driver.hpp"
+#include "eyecontact/devices/serial/link.hpp"
+#include "eyecontact/sim/sim_world.hpp"
 
 namespace eyecontact::sim {
 
@@ -52,3 +56,40 @@ ptu::Params lab_ptu_params(const Config& c) {
 }
 
 }  // namespace eyecontact::sim
+
+namespace eyecontact {
+
+LabRig::LabRig(const Config& c, Clock& clock)
+    : scene_(std::make_unique<SharedScene>(sim::lab_room_scene(c))),
+      // The virtual participant moves the person in this scene from the camera-capture stage.
+      world_(std::make_unique<SimWorld>(c, *scene_, clock)) {}
+
+LabRig::~LabRig() = default;
+
+void LabRig::connect(const Config& c, const std::filesystem::path& folder,
+                     DeviceDrivers::Line laser, DeviceDrivers::Line ptu) {
+  drivers_ = std::make_unique<DeviceDrivers>(c, folder, std::move(laser), std::move(ptu));
+}
+
+Components LabRig::components() {
+  Components k;
+  drivers_->fill(k);
+  k.head = world_.get();
+  return k;
+}
+
+std::array<const DeviceHealth*, kWatchedDevices> LabRig::health() const {
+  std::array<const DeviceHealth*, kWatchedDevices> h{};
+  drivers_->fill(h);  // the simulated cameras have no health of their own
+  return h;
+}
+
+void LabRig::attach(Channels& channels, RecordSink* records, Nanos origin) {
+  world_->attach(channels.speech_heard, channels.eyes_shown, channels.gaze, records, origin);
+}
+
+void LabRig::stop() {
+  if (drivers_) drivers_->close();
+}
+
+}  // namespace eyecontact

@@ -1,12 +1,9 @@
 #include "eyecontact/sim/lockstep_rig.hpp"
 
 #include "eyecontact/devices/ptu/conversions.hpp"
-#include "eyecontact/devices/ptu/driver.hpp"
 #include "eyecontact/devices/ptu/model.hpp"
-#include "eyecontact/devices/scip/urg_driver.hpp"
 #include "eyecontact/devices/scip/urg_model.hpp"
 #include "eyecontact/devices/serial/model_link.hpp"
-#include "eyecontact/sim/lab.hpp"
 #include "eyecontact/sim/sim_world.hpp"
 
 namespace eyecontact {
@@ -16,14 +13,13 @@ constexpr const char* kLaserName = "in-process URG-04LX model";
 constexpr const char* kPtuName = "in-process PTU-D46 model";
 }  // namespace
 
-LockstepRig::LockstepRig(const Config& c, const std::filesystem::path& folder) {
-  scene_ = std::make_unique<SharedScene>(sim::lab_room_scene(c));
-  world_ = std::make_unique<SimWorld>(c, *scene_, clock_);
+LockstepRig::LockstepRig(const Config& c, const std::filesystem::path& folder)
+    : LabRig(c, clock) {
   scip::UrgModelConfig um;
   um.seed = c.sim.seed;
-  um.boot_time = clock_.now();
+  um.boot_time = clock.now();
   urg_model_ = std::make_unique<scip::UrgModel>(um, *scene_);
-  ptu_model_ = std::make_unique<ptu::PtuModel>(sim::lab_ptu_params(c), ptu::Faults{}, clock_.now());
+  ptu_model_ = std::make_unique<ptu::PtuModel>(sim::lab_ptu_params(c), ptu::Faults{}, clock.now());
   // The participant sees the model's head move (run up to the frame's time first).
   const double rad_per_pos = ptu::AxisScale::from_arcsec_per_pos(
                                  ptu_model_->params().pan.resolution_arcsec_per_pos)
@@ -33,20 +29,18 @@ LockstepRig::LockstepRig(const Config& c, const std::filesystem::path& folder) {
     return PanReading{model->position_pos(ptu::Axis::kPan) * rad_per_pos,
                       model->velocity_pos_s(ptu::Axis::kPan) * rad_per_pos};
   });
-  DeviceDrivers::Line laser{
-      std::make_unique<serial::ModelLink<scip::UrgModel>>(*urg_model_, laser_clock_, kLaserName),
-      kLaserName, &laser_clock_};
-  DeviceDrivers::Line ptu{
-      std::make_unique<serial::ModelLink<ptu::PtuModel>>(*ptu_model_, ptu_clock_, kPtuName),
-      kPtuName, &ptu_clock_};
-  drivers_ = std::make_unique<DeviceDrivers>(c, folder, std::move(laser), std::move(ptu));
+  connect(c, folder,
+          {std::make_unique<serial::ModelLink<scip::UrgModel>>(*urg_model_, laser_clock, kLaserName),
+           kLaserName, &laser_clock},
+          {std::make_unique<serial::ModelLink<ptu::PtuModel>>(*ptu_model_, ptu_clock, kPtuName),
+           kPtuName, &ptu_clock});
 }
 
 LockstepRig::~LockstepRig() { stop(); }
 
 RunMode LockstepRig::mode() {
   RunMode m;
-  m.session_clock = &clock_;
+  m.session_clock = &clock;
   m.lockstep = true;
   m.record_waits_when_full = true;
   m.wall_time_in_record = false;
@@ -57,29 +51,8 @@ RunMode LockstepRig::mode() {
   return m;
 }
 
-Components LockstepRig::components() {
-  Components k;
-  drivers_->fill(k);
-  k.head = world_.get();
-  return k;
-}
-
-std::array<const DeviceHealth*, kWatchedDevices> LockstepRig::health() const {
-  std::array<const DeviceHealth*, kWatchedDevices> h{};
-  drivers_->fill(h);
-  return h;
-}
-
 std::string LockstepRig::describe() const {
   return drivers_->describe() + ", virtual participant (head tracker, FDM) on";
-}
-
-void LockstepRig::attach(Channels& channels, RecordSink* records, Nanos origin) {
-  world_->attach(channels.speech_heard, channels.eyes_shown, channels.gaze, records, origin);
-}
-
-void LockstepRig::stop() {
-  if (drivers_) drivers_->close();
 }
 
 }  // namespace eyecontact

@@ -39,14 +39,14 @@ struct WorldSnapshot {
   bool ptu_fault = false;
 };
 
-class Behaviour;
+class BehaviourShell;
 
 class Session {
  public:
   Session(SessionInfo info, Channels& channels, RecordSink& records, Nanos origin);
 
   // The behaviour shell the loop runs after reading (none: the session only records).
-  void attach(Behaviour* behaviour) { behaviour_ = behaviour; }
+  void attach(BehaviourShell* behaviour) { behaviour_ = behaviour; }
   // The devices whose health the loop watches (null = not configured), at set-up.
   void watch(const std::array<const DeviceHealth*, kWatchedDevices>& health,
              FaultMonitorParams params);
@@ -69,7 +69,7 @@ class Session {
   RecordSink& records_;
   Nanos origin_;
   WorldSnapshot world_;
-  Behaviour* behaviour_ = nullptr;
+  BehaviourShell* behaviour_ = nullptr;
   bool done_ = false;
   std::array<const DeviceHealth*, kWatchedDevices> health_{};
   std::optional<FaultMonitor> faults_;

@@ -8,10 +8,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "eyecontact/core/clock.hpp"
-#include "eyecontact/core/config.hpp"
-#include "eyecontact/runtime/device_drivers.hpp"
-#include "eyecontact/runtime/rig.hpp"
+#include "eyecontact/sim/lab.hpp"
 
 namespace eyecontact {
 
@@ -21,33 +18,25 @@ class UrgModel;
 namespace ptu {
 class PtuModel;
 }
-class SharedScene;
-class SimWorld;
 
-class LockstepRig final : public Rig {
+// The lockstep rig's clocks, a base of their own so that they exist before the lab (the
+// participant's world keeps the session clock).
+struct LockstepClocks {
+  VirtualClock clock;
+  DeviceClock laser_clock{clock}, ptu_clock{clock};
+};
+
+class LockstepRig final : private LockstepClocks, public LabRig {
  public:
   LockstepRig(const Config& config, const std::filesystem::path& session_folder);
   ~LockstepRig() override;
 
   RunMode mode() override;
-  Components components() override;
-  std::array<const DeviceHealth*, kWatchedDevices> health() const override;
   std::string describe() const override;
-  bool bring_up_ptu(Nanos budget) override { return drivers_->bring_up_ptu(budget); }
-  const ptu::PtuDriver* ptu_driver() const override { return drivers_->ptu(); }
-  void attach(Channels& channels, RecordSink* records, Nanos origin) override;
-  void stop() override;
-
-  SimWorld& world() { return *world_; }
 
  private:
-  VirtualClock clock_;
-  DeviceClock laser_clock_{clock_}, ptu_clock_{clock_};
-  std::unique_ptr<SharedScene> scene_;
-  std::unique_ptr<SimWorld> world_;
   std::unique_ptr<scip::UrgModel> urg_model_;
   std::unique_ptr<ptu::PtuModel> ptu_model_;
-  std::unique_ptr<DeviceDrivers> drivers_;
 };
 
 }  // namespace eyecontact

@@ -1,4 +1,4 @@
-#include "eyecontact/runtime/behaviour.hpp"
+#include "eyecontact/runtime/behaviour_shell.hpp"
 
 #include <cmath>
 #include <thread>
@@ -31,7 +31,7 @@ struct UtteranceScratch {
   output::UtteranceResult result;
 };
 
-Behaviour::Behaviour(const Config& config, MethodSpec method, Channels& channels,
+BehaviourShell::BehaviourShell(const Config& config, MethodSpec method, Channels& channels,
                      RecordSink& records, BehaviourPorts ports, Nanos origin)
     : params_(FsmParams::from_config(config)),
       fsm_(params_, std::move(method), records),
@@ -44,9 +44,9 @@ Behaviour::Behaviour(const Config& config, MethodSpec method, Channels& channels
                                          config.output.eyes.blink_duration_s}),
       scratch_(std::make_unique<UtteranceScratch>()) {}
 
-Behaviour::~Behaviour() = default;
+BehaviourShell::~BehaviourShell() = default;
 
-void Behaviour::tick(Nanos now, const WorldSnapshot& world, OperatorOverride op) {
+void BehaviourShell::tick(Nanos now, const WorldSnapshot& world, OperatorOverride op) {
   poll_speech(now);
   FsmInput in;
   in.now = now - origin_;  // the FSM and its records speak session time
@@ -85,7 +85,7 @@ void Behaviour::tick(Nanos now, const WorldSnapshot& world, OperatorOverride op)
   publish_eyes(now, world);
 }
 
-void Behaviour::hold_head(const WorldSnapshot& world) {
+void BehaviourShell::hold_head(const WorldSnapshot& world) {
   // A fault: stop the head. A PTU fault halts a connected unit once per hold even when it stands
   // still (its state is in doubt); after that only a moving head is halted again. A unit that
   // comes back after a lost line is halted by its driver. The plan carries on after the hold.
@@ -105,7 +105,7 @@ void Behaviour::hold_head(const WorldSnapshot& world) {
   }
 }
 
-void Behaviour::push_ptu(const PtuCommand& c) {
+void BehaviourShell::push_ptu(const PtuCommand& c) {
   if (channels_.ptu_commands.try_push(c)) {
     channels_.ptu_bell.ring();
   } else {
@@ -113,7 +113,7 @@ void Behaviour::push_ptu(const PtuCommand& c) {
   }
 }
 
-void Behaviour::dispatch(const Command& c, Nanos now) {
+void BehaviourShell::dispatch(const Command& c, Nanos now) {
   switch (c.kind) {
     case Command::Kind::kHeadTurn:
     case Command::Kind::kHeadShake:
@@ -153,7 +153,7 @@ void Behaviour::dispatch(const Command& c, Nanos now) {
   }
 }
 
-void Behaviour::write_speech_record(Nanos now, const output::UtteranceResult& r) {
+void BehaviourShell::write_speech_record(Nanos now, const output::UtteranceResult& r) {
   Record rec(to_seconds(now - origin_), "speech");
   rec.field("seq", std::uint64_t{r.seq})
       .field("text", r.text.view())
@@ -165,7 +165,7 @@ void Behaviour::write_speech_record(Nanos now, const output::UtteranceResult& r)
   records_.submit(rec);
 }
 
-void Behaviour::poll_speech(Nanos now) {
+void BehaviourShell::poll_speech(Nanos now) {
   if (ports_.speaker == nullptr) return;
   if (ports_.lockstep) {
     if (pending_speech_ && now >= pending_speech_end_) {
@@ -182,7 +182,7 @@ void Behaviour::poll_speech(Nanos now) {
   }
 }
 
-void Behaviour::publish_eyes(Nanos now, const WorldSnapshot& world) {
+void BehaviourShell::publish_eyes(Nanos now, const WorldSnapshot& world) {
   if (ports_.eyes == nullptr && !ports_.lockstep) return;
   output::EyeCommand e;
   // The irises look toward the target: its bearing from the head minus where the head points.

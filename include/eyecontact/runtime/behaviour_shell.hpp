@@ -37,11 +37,11 @@ struct BehaviourPorts {
   bool lockstep = false;               // --sim --fast
 };
 
-class Behaviour {
+class BehaviourShell {
  public:
-  Behaviour(const Config& config, MethodSpec method, Channels& channels, RecordSink& records,
+  BehaviourShell(const Config& config, MethodSpec method, Channels& channels, RecordSink& records,
             BehaviourPorts ports, Nanos origin);
-  ~Behaviour();
+  ~BehaviourShell();
 
   // One loop tick, after the session has read its inputs.
   void tick(Nanos now, const WorldSnapshot& world, OperatorOverride op);
