@@ -244,7 +244,10 @@ std::variant<SessionSetup, int> prepare_session(const DaemonOptions& o) {
 }
 
 int refuse_devices(const std::string& why) {
-  logging::get("core")->critical("cannot set up the devices: {}", why);
+  // The logger is held past shutdown(): its last reference then goes after the log thread has
+  // been joined, never while that thread may still be formatting this line.
+  const auto log = logging::get("core");
+  log->critical("cannot set up the devices: {}", why);
   logging::shutdown();
   std::cerr << "eyecontactd: cannot set up the devices: " << why << "\n";
   return kExitCantCreate;

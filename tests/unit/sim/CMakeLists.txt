@@ -7,6 +7,7 @@ eyecontact_test(test_sim
     ${CMAKE_CURRENT_SOURCE_DIR}/test_fault_plan.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_params.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_perception.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_rigs.cpp
   DEPENDS eyecontact::sim eyecontact::tracking
   TIMEOUT 300)
 
