@@ -42,7 +42,8 @@ BehaviourShell::BehaviourShell(const Config& config, MethodSpec method, Channels
       origin_(origin),
       lockstep_eyes_(output::BlinkParams{config.output.eyes.blink_rate_hz,
                                          config.output.eyes.blink_duration_s}),
-      scratch_(std::make_unique<UtteranceScratch>()) {}
+      scratch_(std::make_unique<UtteranceScratch>()),
+      fsm_log_(logging::get("fsm")) {}
 
 BehaviourShell::~BehaviourShell() = default;
 
@@ -76,7 +77,7 @@ void BehaviourShell::tick(Nanos now, const WorldSnapshot& world, OperatorOverrid
   for (const Command& c : fsm_.tick(in)) dispatch(c, now);
   if (const std::string_view state = fsm_.state(); state != said_state_) {
     // A handful a session; the record has each transition with its time.
-    logging::get("fsm")->info("{} → {}", said_state_.empty() ? "start" : said_state_, state);
+    fsm_log_->info("{} → {}", said_state_.empty() ? "start" : said_state_, state);
     said_state_ = state;
   }
   hold_head(world);

@@ -95,12 +95,12 @@ class ParticleFilterStage final : public Stage {
     said_count_ = bodies_.count;
     said_target_ = target;
     if (target == 0) {
-      logging::get("body")->info("no person tracked");
+      log_->info("no person tracked");
     } else {
       const BodyEstimate& b = bodies_.bodies[0];
-      logging::get("body")->info("{} tracked; target #{} at ({:.2f}, {:.2f}) m, {:.2f} m away",
-                                 bodies_.count == 1 ? "1 person" : "2 people", target,
-                                 b.pose.x_m, b.pose.y_m, b.distance_m);
+      log_->info("{} tracked; target #{} at ({:.2f}, {:.2f}) m, {:.2f} m away",
+                 bodies_.count == 1 ? "1 person" : "2 people", target, b.pose.x_m, b.pose.y_m,
+                 b.distance_m);
     }
   }
 
@@ -112,6 +112,7 @@ class ParticleFilterStage final : public Stage {
   BodySet bodies_;
   std::size_t said_count_ = 0;
   std::uint32_t said_target_ = 0;
+  std::shared_ptr<spdlog::logger> log_ = logging::get("body");
 };
 
 class CameraCaptureStage final : public Stage {
@@ -196,7 +197,7 @@ class SrmStage final : public Stage {
       ch_.situation.publish(estimate_);
       if (estimate_.recognised != said_) {
         said_ = estimate_.recognised;
-        logging::get("srm")->info("situation {}", to_string(said_));
+        log_->info("situation {}", to_string(said_));
       }
       if (records_) {
         SituationEstimate e = estimate_;
@@ -220,6 +221,7 @@ class SrmStage final : public Stage {
   SituationEstimate estimate_;
   SituationRecorder recorder_;
   Situation said_ = Situation::UNKNOWN;
+  std::shared_ptr<spdlog::logger> log_ = logging::get("srm");
 };
 
 class PtuDriverStage final : public Stage {

@@ -17,6 +17,7 @@
 #include "eyecontact/behaviour/motion_plan.hpp"
 #include "eyecontact/behaviour/srm.hpp"
 #include "eyecontact/core/config.hpp"
+#include "eyecontact/core/logging.hpp"
 #include "eyecontact/core/record_sink.hpp"
 #include "eyecontact/output/eye_animator.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
@@ -80,6 +81,8 @@ class BehaviourShell {
   bool halted_in_hold_ = false;  // a halt went to the PTU during this hold
   output::EyeAnimator lockstep_eyes_;  // the eyes as shown, in lockstep (no eye display there)
   std::unique_ptr<struct UtteranceScratch> scratch_;
+  // Looked up once: no registry lock on the tick (a state change logs a line).
+  std::shared_ptr<spdlog::logger> fsm_log_;
 };
 
 }  // namespace eyecontact
