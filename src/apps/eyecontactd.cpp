@@ -157,18 +157,6 @@ int main(int argc, char** argv) {
   if (app.count("--ptu-port")) o.ptu_port = ptu_port;
   if (app.count("--camera")) o.camera = camera;
   if (app.count("--head-udp")) o.head_udp_port = head_udp;
-#if EYECONTACT_SIM
-  {
-    std::vector<eyecontact::sim::PlannedFault> faults;
-    for (const std::string& f : sim_faults)
-      faults.push_back(*eyecontact::sim::parse_planned_fault(f, nullptr));
-    std::string error;
-    if (!eyecontact::sim::make_fault_plan(std::move(faults), &error)) {
-      std::cerr << "eyecontactd: --sim-fault: " << error << "\n" << app.help() << "\n";
-      return eyecontact::kExitUsage;
-    }
-  }
-#endif
 
   try {
     return eyecontact::apps::run_daemon(o, sim_faults);

@@ -23,6 +23,23 @@ int run_daemon(const DaemonOptions& o, [[maybe_unused]] const std::vector<std::s
                  "(EYECONTACT_SIM=OFF)\n";
     return kExitUsage;
   }
+#if EYECONTACT_SIM
+  // The planned faults as one plan (each was checked on the command line; here they must not
+  // overlap on one device), before anything is created.
+  std::vector<sim::PlannedFault> plan;
+  {
+    std::vector<sim::PlannedFault> faults;
+    for (const std::string& f : sim_faults) faults.push_back(*sim::parse_planned_fault(f, nullptr));
+    std::string error;
+    auto checked = sim::make_fault_plan(std::move(faults), &error);
+    if (!checked) {
+      std::cerr << "eyecontactd: --sim-fault: " << error
+                << "\nTry 'eyecontactd --help' for usage.\n";
+      return kExitUsage;
+    }
+    plan = std::move(*checked);
+  }
+#endif
   std::variant<SessionSetup, int> prepared = prepare_session(o);
   if (const int* code = std::get_if<int>(&prepared)) return *code;
   const SessionSetup& setup = std::get<SessionSetup>(prepared);
@@ -36,12 +53,7 @@ int run_daemon(const DaemonOptions& o, [[maybe_unused]] const std::vector<std::s
     if (o.sim && o.fast) {
       rig = std::make_unique<LockstepRig>(setup.config, setup.folder);
     } else if (o.sim) {
-      std::vector<sim::PlannedFault> faults;
-      for (const std::string& f : sim_faults) faults.push_back(*sim::parse_planned_fault(f, nullptr));
-      std::string error;
-      auto plan = sim::make_fault_plan(std::move(faults), &error);
-      if (!plan) throw std::invalid_argument("--sim-fault: " + error);
-      rig = std::make_unique<EmulatedRig>(setup.config, setup.folder, steady, std::move(*plan));
+      rig = std::make_unique<EmulatedRig>(setup.config, setup.folder, steady, std::move(plan));
     }
 #endif
     if (!rig) rig = std::make_unique<RobotRig>(setup.config, setup.folder, steady);

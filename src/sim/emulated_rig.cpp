@@ -1,6 +1,5 @@
 #include "eyecontact/sim/emulated_rig.hpp"
 
-#include "eyecontact/devices/ptu/conversions.hpp"
 #include "eyecontact/devices/ptu/emulator.hpp"
 #include "eyecontact/devices/scip/urg_emulator.hpp"
 #include "eyecontact/devices/serial/link.hpp"
@@ -24,8 +23,7 @@ EmulatedRig::EmulatedRig(const Config& c, const std::filesystem::path& folder, C
   pe.params = sim::lab_ptu_params(c);
   ptu_emulator_ = std::make_unique<ptu::PtuEmulator>(pe, clock);
   // The participant sees the emulated unit's head move, not what the driver was told.
-  const double rad_per_pos =
-      ptu::AxisScale::from_arcsec_per_pos(pe.params.pan.resolution_arcsec_per_pos).rad_per_pos;
+  const double rad_per_pos = sim::pan_rad_per_pos(pe.params);
   world_->watch_ptu([emulator = ptu_emulator_.get(), rad_per_pos](Nanos) {
     double pos = 0.0, vel = 0.0;
     emulator->state_now(ptu::Axis::kPan, pos, vel);

@@ -39,6 +39,10 @@ scip::RoomSceneConfig lab_room_scene(const Config& c) {
   return room;
 }
 
+double pan_rad_per_pos(const ptu::Params& p) {
+  return ptu::AxisScale::from_arcsec_per_pos(p.pan.resolution_arcsec_per_pos).rad_per_pos;
+}
+
 // A PTU-D46-17 in the configured step mode (sim.ptu_step_mode).
 ptu::Params lab_ptu_params(const Config& c) {
   const ptu::StepMode mode = c.sim.ptu_full_step ? ptu::StepMode::kFull : ptu::StepMode::kHalf;

@@ -1,6 +1,5 @@
 #include "eyecontact/sim/lockstep_rig.hpp"
 
-#include "eyecontact/devices/ptu/conversions.hpp"
 #include "eyecontact/devices/ptu/model.hpp"
 #include "eyecontact/devices/scip/urg_model.hpp"
 #include "eyecontact/devices/serial/model_link.hpp"
@@ -21,9 +20,7 @@ LockstepRig::LockstepRig(const Config& c, const std::filesystem::path& folder)
   urg_model_ = std::make_unique<scip::UrgModel>(um, *scene_);
   ptu_model_ = std::make_unique<ptu::PtuModel>(sim::lab_ptu_params(c), ptu::Faults{}, clock.now());
   // The participant sees the model's head move (run up to the frame's time first).
-  const double rad_per_pos = ptu::AxisScale::from_arcsec_per_pos(
-                                 ptu_model_->params().pan.resolution_arcsec_per_pos)
-                                 .rad_per_pos;
+  const double rad_per_pos = sim::pan_rad_per_pos(ptu_model_->params());
   world_->watch_ptu([model = ptu_model_.get(), rad_per_pos](Nanos now) {
     model->advance(now);
     return PanReading{model->position_pos(ptu::Axis::kPan) * rad_per_pos,

@@ -397,10 +397,7 @@ TEST(Faults, APtuThatIsOutDuringTheHeadTurnIsNoStimulus) {
     std::ofstream out(cfg);
     out << "session: {log_dir: logs, observe_s: 3}\n"
         << "output:\n  eyes: {display: none}\n  speech: {playback: false}\n"
-        << "sim:\n  homing_s: 0.2\n  situation: NPFOV\n  response:\n";
-    for (const char* a : {"ht", "hs", "rt", "blink"})
-      for (const char* f : {"cfov", "npfov", "fpfov", "ofov"})
-        out << "    " << a << "_" << f << ": " << (std::string(a) == "ht" ? 1 : 0) << "\n";
+        << "sim:\n  homing_s: 0.2\n  situation: NPFOV\n" << test_support::answering_only("ht");
     out.close();
     r.p = std::make_unique<Process>(
         kDaemon, std::vector<std::string>{"--config", cfg, "--sim", "--condition", "M1", "--seed",

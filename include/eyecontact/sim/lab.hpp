@@ -27,6 +27,8 @@ namespace sim {
 
 scip::RoomSceneConfig lab_room_scene(const Config& c);
 ptu::Params lab_ptu_params(const Config& c);
+// Radians per position of a unit's pan axis: how the participant's view reads the unit's state.
+double pan_rad_per_pos(const ptu::Params& p);
 
 }  // namespace sim
 
