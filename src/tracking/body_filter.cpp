@@ -3,22 +3,33 @@
 #include <algorithm>
 #include <cmath>
 
+#include "eyecontact/tracking/normal_table.hpp"
+
 namespace eyecontact {
 
 namespace {
 // Fewer unoccluded evaluation points than this do not constrain (x, y, θ): three points of an
 // ellipse arc still leave it free to slide.
 constexpr int kMinVisiblePoints = 3;
+
+// (cos, sin) of a small turn δ by its Taylor series (|δ| ≤ 1.2 rad: ω ≤ 120°/s over the longest
+// 0.5 s step plus noise; error < 1e-6 there, < 1e-12 for a usual step of a few degrees).
+void small_turn(double d, double& c, double& s) {
+  const double d2 = d * d;
+  s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+  c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+}
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-// Likelihood (paper §4.2)
+// The paper's likelihood α (§4.2), for the estimate
 
 EllipseLikelihood::EllipseLikelihood(const BodyTrackerParams& p)
     : sigma_d_m2_(p.sigma_d_m2),
       occlusion_tol_m_(p.occlusion_tolerance_m),
       occluded_d_m_(p.occluded_point_distance_m),
       min_incidence_cos2_(p.min_incidence_cos * p.min_incidence_cos),
+      saturation_m2_(p.alpha_saturation_m * p.alpha_saturation_m),
       owner_r2_((p.shoulder_semi_axis_m + p.explained_margin_m) *
                 (p.shoulder_semi_axis_m + p.explained_margin_m)) {
   const int k = std::max(4, p.evaluation_points);
@@ -40,8 +51,7 @@ EllipseLikelihood::EllipseLikelihood(const BodyTrackerParams& p)
 bool EllipseLikelihood::ray_passes_near(double rx, double ry, double ray2, double lx, double ly,
                                         const Eigen::Vector2d* others, int other_count) const {
   // Could another body stand between the laser and this point? Only if its centre lies within
-  // owner distance of the ray segment, in front of the point. Saves the bearing (atan2) lookup
-  // for every other evaluation point.
+  // owner distance of the ray segment, in front of the point.
   for (int o = 0; o < other_count; ++o) {
     const double ox = others[o].x() - lx, oy = others[o].y() - ly;
     const double along = ox * rx + oy * ry;  // |o|·|r|·cos
@@ -54,13 +64,15 @@ bool EllipseLikelihood::ray_passes_near(double rx, double ry, double ray2, doubl
 
 double EllipseLikelihood::log_alpha(double x_m, double y_m, double theta_rad,
                                     const LaserGeometry& laser, const ScanPoints& scan,
-                                    const DistanceImage& image,
+                                    int first_step, int last_step,
                                     const Eigen::Vector2d* others, int other_count, int& visible,
                                     double& d_max_m) const {
   const double ct = std::cos(theta_rad);
   const double st = std::sin(theta_rad);
-  const double lx = laser.pose.x_m;
-  const double ly = laser.pose.y_m;
+  const double lx = laser.pose().x_m;
+  const double ly = laser.pose().y_m;
+  const int s0 = std::max(first_step, scan.first_step);
+  const int s1 = std::min(last_step, scan.last_step);
   double d2_max = 0.0;
   int used = 0;
   for (const ContourPoint& c : points_) {
@@ -78,8 +90,7 @@ double EllipseLikelihood::log_alpha(double x_m, double y_m, double theta_rad,
     if (dot * dot < min_incidence_cos2_ * ray2 * c.n2) continue;  // grazing
     if (!scan.in_sector(px, py)) continue;  // outside the scanned sector: not observable
     // Not in the paper: a point behind a nearer return of another tracked person is occluded by
-    // them and says nothing about this body; its lookup would kill a track that walks behind
-    // someone. It is skipped like a back-facing point.
+    // them and says nothing about this body. It is skipped like a back-facing point.
     if (other_count > 0 && ray_passes_near(rx, ry, ray2, lx, ly, others, other_count)) {
       const int step = laser.step_of(Eigen::Vector2d(px, py));
       const double r_meas = scan.range_at(step);
@@ -95,7 +106,15 @@ double EllipseLikelihood::log_alpha(double x_m, double y_m, double theta_rad,
         if (by_other) continue;
       }
     }
-    d2_max = std::max(d2_max, image.lookup_squared(px, py));
+    // The nearest scan point among the window's steps (a few dozen).
+    double d2 = saturation_m2_;
+    for (int s = s0; s <= s1; ++s) {
+      const int idx = scan.index_by_step[static_cast<std::size_t>(s)];
+      if (idx < 0) continue;
+      const Eigen::Vector2d& q = scan.room_m[static_cast<std::size_t>(idx)];
+      d2 = std::min(d2, (q.x() - px) * (q.x() - px) + (q.y() - py) * (q.y() - py));
+    }
+    d2_max = std::max(d2_max, d2);
     ++used;
   }
   visible = used;
@@ -107,120 +126,224 @@ double EllipseLikelihood::log_alpha(double x_m, double y_m, double theta_rad,
 }
 
 // ---------------------------------------------------------------------------------------------
+// KLD-sampling's bins
+
+KldBins::KldBins(int max_particles) {
+  std::size_t size = 64;
+  while (size < 2 * static_cast<std::size_t>(std::max(1, max_particles))) size *= 2;
+  keys_.assign(size, 0);
+  generation_.assign(size, 0);
+  mask_ = size - 1;
+}
+
+void KldBins::clear() {
+  count_ = 0;
+  if (++current_ == 0) {  // wrapped after 4 billion clears: start over
+    std::fill(generation_.begin(), generation_.end(), 0u);
+    current_ = 1;
+  }
+}
+
+void KldBins::insert(std::uint64_t key) {
+  std::size_t i = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask_;
+  for (;;) {
+    if (generation_[i] != current_) {
+      generation_[i] = current_;
+      keys_[i] = key;
+      ++count_;
+      return;
+    }
+    if (keys_[i] == key) return;
+    i = (i + 1) & mask_;  // at most max_particles keys in 2·max slots: a free one exists
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Particle filter
 
 BodyParticleFilter::BodyParticleFilter(const BodyTrackerParams& p)
     : p_(p),
-      likelihood_(p),
-      n_(std::max(1, p.particles)),
-      particles_(Particles::Zero(6, n_)),
-      scratch_(Particles::Zero(6, n_)),
-      log_w_(Eigen::VectorXd::Zero(n_)),
-      w_(Eigen::VectorXd::Constant(n_, 1.0 / n_)) {}
+      beams_(p),
+      alpha_(p),
+      n_max_(std::max(1, p.particles)),
+      n_min_(std::clamp(p.min_particles, 1, std::max(1, p.particles))),
+      n_(n_max_),
+      particles_(Particles::Zero(7, n_max_)),
+      scratch_(Particles::Zero(7, n_max_)),
+      log_w_(Eigen::VectorXd::Zero(n_max_)),
+      w_(Eigen::VectorXd::Constant(n_max_, 1.0 / n_max_)),
+      bins_(n_max_) {
+  NormalTable::get();  // the process's table, made now rather than in the first update
+}
 
 void BodyParticleFilter::init(double x_m, double y_m, const Eigen::Vector2d& laser_xy,
                               std::mt19937_64& rng) {
   const double to_laser = std::atan2(laser_xy.y() - y_m, laser_xy.x() - x_m);
-  std::uniform_real_distribution<double> half_circle(-0.5 * kPi, 0.5 * kPi);
+  const NormalTable& normal = NormalTable::get();
+  n_ = n_max_;
   for (int i = 0; i < n_; ++i) {
-    particles_(kX, i) = x_m + p_.birth_position_spread_m * gauss_(rng);
-    particles_(kY, i) = y_m + p_.birth_position_spread_m * gauss_(rng);
-    particles_(kTheta, i) = wrap_angle(to_laser + half_circle(rng));
+    float zx = 0.0F, zy = 0.0F;
+    normal.draw2(rng, zx, zy);
+    // θ uniform over the half circle facing the laser: 32 bits of one draw.
+    const double u = static_cast<double>(rng() >> 32) * 0x1.0p-32;
+    const double theta = to_laser + (u - 0.5) * kPi;
+    particles_(kX, i) = x_m + p_.birth_position_spread_m * zx;
+    particles_(kY, i) = y_m + p_.birth_position_spread_m * zy;
+    particles_(kCos, i) = std::cos(theta);
+    particles_(kSin, i) = std::sin(theta);
     particles_(kVx, i) = 0.0;
     particles_(kVy, i) = 0.0;
     particles_(kOmega, i) = 0.0;
   }
-  log_w_.setZero();
-  w_.setConstant(1.0 / n_);
+  log_w_.head(n_).setZero();
+  w_.head(n_).setConstant(1.0 / n_);
   estimate_ = BodyState{x_m, y_m, to_laser, 0.0, 0.0, 0.0};
+  est_cos_ = std::cos(to_laser);
+  est_sin_ = std::sin(to_laser);
+  backwards_scans_ = 0;
 }
 
 void BodyParticleFilter::predict(double dt_s, std::mt19937_64& rng) {
   // Constant velocity with damping: a seated or slowly walking person keeps moving the way they
   // moved, and stops when nothing says otherwise. Random accelerations cover starts and turns.
+  const NormalTable& normal = NormalTable::get();
   const double damp = std::exp(-dt_s / p_.velocity_damping_tau_s);
   const double sv = p_.accel_noise_m_s2 * dt_s;
   const double sw = p_.angular_accel_noise_rad_s2 * dt_s;
+  const double w_max = p_.max_turn_rate_rad_s;
   for (int i = 0; i < n_; ++i) {
+    float z[6];
+    normal.draw2(rng, z[0], z[1]);
+    normal.draw2(rng, z[2], z[3]);
+    normal.draw2(rng, z[4], z[5]);
     auto s = particles_.col(i);
-    s(kVx) = damp * s(kVx) + sv * gauss_(rng);
-    s(kVy) = damp * s(kVy) + sv * gauss_(rng);
-    s(kOmega) = std::clamp(damp * s(kOmega) + sw * gauss_(rng), -p_.max_turn_rate_rad_s,
-                           p_.max_turn_rate_rad_s);
-    s(kX) += s(kVx) * dt_s + p_.position_noise_m * gauss_(rng);
-    s(kY) += s(kVy) * dt_s + p_.position_noise_m * gauss_(rng);
-    s(kTheta) = wrap_angle(s(kTheta) + s(kOmega) * dt_s + p_.angle_noise_rad * gauss_(rng));
+    s(kVx) = damp * s(kVx) + sv * z[0];
+    s(kVy) = damp * s(kVy) + sv * z[1];
+    s(kOmega) = std::clamp(damp * s(kOmega) + sw * z[2], -w_max, w_max);
+    s(kX) += s(kVx) * dt_s + p_.position_noise_m * z[3];
+    s(kY) += s(kVy) * dt_s + p_.position_noise_m * z[4];
+    double dc = 1.0, ds = 0.0;
+    small_turn(s(kOmega) * dt_s + p_.angle_noise_rad * z[5], dc, ds);
+    const double c = s(kCos) * dc - s(kSin) * ds;
+    const double sn = s(kSin) * dc + s(kCos) * ds;
+    // Back onto the unit circle (first order: |(c, s)| is within 1e-6 of 1 here).
+    const double fix = 1.5 - 0.5 * (c * c + sn * sn);
+    s(kCos) = c * fix;
+    s(kSin) = sn * fix;
   }
 }
 
 BodyFilterStep BodyParticleFilter::update(double dt_s, const LaserGeometry& laser,
-                                          const ScanPoints& scan, const DistanceImage& image,
+                                          const ScanPoints& scan, const BeamWindow& window,
                                           const Eigen::Vector2d* others, int other_count,
                                           std::mt19937_64& rng) {
+  // The heading of the motion, from the cloud's velocity before this step.
+  const double vx = estimate_.vx_m_s, vy = estimate_.vy_m_s;
+  const double speed2 = vx * vx + vy * vy;
+  const double v0 = p_.heading_speed_m_s;
+  const double kappa = speed2 / (speed2 + v0 * v0) /
+                       (p_.heading_sigma_rad * p_.heading_sigma_rad);
+  const double speed = std::sqrt(speed2);
+  const double hx = speed > 1e-9 ? vx / speed : 1.0, hy = speed > 1e-9 ? vy / speed : 0.0;
+
   predict(dt_s, rng);
+  BodyFilterStep step;
+  step.particles = n_;
+  const double lx = laser.pose().x_m, ly = laser.pose().y_m;
   const double sep = p_.min_separation_m;
+  const double sep2 = sep * sep;
   const double inv_sep_sigma2 = 1.0 / (p_.separation_sigma_m * p_.separation_sigma_m);
   for (int i = 0; i < n_; ++i) {
-    int visible = 0;
-    double d_max = 0.0;
-    double lw = likelihood_.log_alpha(particles_(kX, i), particles_(kY, i), particles_(kTheta, i),
-                                      laser, scan, image, others, other_count, visible, d_max);
+    const double x = particles_(kX, i), y = particles_(kY, i);
+    const double c = particles_(kCos, i), s = particles_(kSin, i);
+    const EllipseRays e = beams_.prepare(x, y, c, s, lx, ly);
+    double lw = beams_.log_likelihood(window, beams_.cost(window, e));
+    // A walking person faces where they go: κ(v)·(cos(θ − heading) − 1).
+    lw += kappa * (c * hx + s * hy - 1.0);
     // Exclusion: two bodies cannot overlap, so a particle on top of another track is unlikely.
     // Keeps two tracks from collapsing onto one person when they pass close.
     for (int o = 0; o < other_count; ++o) {
-      const double d = std::hypot(particles_(kX, i) - others[o].x(),
-                                  particles_(kY, i) - others[o].y());
-      if (d < sep) lw -= (sep - d) * (sep - d) * inv_sep_sigma2;
+      const double dx = x - others[o].x(), dy = y - others[o].y();
+      const double d2 = dx * dx + dy * dy;
+      if (d2 < sep2) {
+        const double d = std::sqrt(d2);
+        lw -= (sep - d) * (sep - d) * inv_sep_sigma2;
+      }
     }
     log_w_(i) += lw;
   }
-  // Normalise in the log domain: α of a poor cloud underflows a double.
-  const double m = log_w_.maxCoeff();
-  w_ = (log_w_.array() - m).exp();
-  w_ /= w_.sum();
-  BodyFilterStep step;
-  step.ess = 1.0 / w_.squaredNorm();
+  // Normalise in the log domain: the weights of a poor cloud underflow a double.
+  auto lw = log_w_.head(n_);
+  auto w = w_.head(n_);
+  const double m = lw.maxCoeff();
+  w = (lw.array() - m).exp();
+  w /= w.sum();
+  step.ess = 1.0 / w.squaredNorm();
   estimate_and_fold();
+  // Front from back by motion: walking on with the back ahead for a few scans is the same ellipse
+  // turned by π.
+  if (speed > p_.heading_flip_speed_m_s && est_cos_ * hx + est_sin_ * hy < 0.0) {
+    if (++backwards_scans_ >= p_.heading_flip_scans) {
+      flip();
+      step.flipped_by_motion = true;
+      backwards_scans_ = 0;
+    }
+  } else {
+    backwards_scans_ = 0;
+  }
   {
     int visible = 0;
     double d_max = 0.0;
-    const double la = likelihood_.log_alpha(estimate_.x_m, estimate_.y_m, estimate_.theta_rad,
-                                            laser, scan, image, others, other_count, visible,
-                                            d_max);
+    const double la = alpha_.log_alpha(estimate_.x_m, estimate_.y_m, estimate_.theta_rad, laser,
+                                       scan, window.first_step, window.last_step, others,
+                                       other_count, visible, d_max);
     step.alpha = std::exp(la);
     step.d_max_m = d_max;
     step.visible_points = visible;
     step.occluded = visible < kMinVisiblePoints;
   }
   if (step.ess < p_.resample_ess_fraction * n_) {
-    resample_systematic(rng);
+    // One uniform offset for both passes: the bins of the particles a full-size systematic
+    // resampling keeps set the count (KLD-sampling), then the resampling itself.
+    const double offset = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    const int n_new = std::clamp(kld_required(count_bins(offset)), n_min_, n_max_);
+    resample_systematic(n_new, offset);
     step.resampled = true;
   } else {
-    log_w_ = w_.array().log();  // keep the normalised weights for the next product
+    lw = w.array().log();  // keep the normalised weights for the next product
   }
   return step;
 }
 
 void BodyParticleFilter::estimate_and_fold() {
-  // Axis of the cloud modulo π (mean of 2θ), then the direction on that axis nearest the previous
-  // estimate: continuity decides front from back. Particles more than 90° from it are folded by
-  // π — same ellipse, same likelihood — so the cloud never splits into two opposite modes and θ
-  // never jumps by 180°.
+  // Axis of the cloud modulo π (mean of 2θ: sin 2θ = 2sc, cos 2θ = c² − s²), then the direction
+  // on that axis nearest the previous estimate: continuity decides front from back. Particles
+  // more than 90° from it are folded by π — same ellipse, same likelihood — so the cloud never
+  // splits into two opposite modes and θ never jumps by 180°.
   double s2 = 0.0, c2 = 0.0;
   for (int i = 0; i < n_; ++i) {
-    s2 += w_(i) * std::sin(2.0 * particles_(kTheta, i));
-    c2 += w_(i) * std::cos(2.0 * particles_(kTheta, i));
+    const double c = particles_(kCos, i), s = particles_(kSin, i);
+    s2 += w_(i) * 2.0 * s * c;
+    c2 += w_(i) * (c * c - s * s);
   }
-  double axis = 0.5 * std::atan2(s2, c2);
-  if (std::abs(angle_diff(axis, estimate_.theta_rad)) > 0.5 * kPi) axis = wrap_angle(axis + kPi);
+  const double axis = 0.5 * std::atan2(s2, c2);
+  double ax = std::cos(axis), ay = std::sin(axis);
+  if (ax * est_cos_ + ay * est_sin_ < 0.0) {
+    ax = -ax;
+    ay = -ay;
+  }
   double s = 0.0, c = 0.0;
   BodyState e{};
   for (int i = 0; i < n_; ++i) {
-    double& t = particles_(kTheta, i);
-    if (std::abs(angle_diff(t, axis)) > 0.5 * kPi) t = wrap_angle(t + kPi);
+    double& pc = particles_(kCos, i);
+    double& ps = particles_(kSin, i);
+    if (pc * ax + ps * ay < 0.0) {
+      pc = -pc;
+      ps = -ps;
+    }
     const double wi = w_(i);
-    s += wi * std::sin(t);
-    c += wi * std::cos(t);
+    c += wi * pc;
+    s += wi * ps;
     e.x_m += wi * particles_(kX, i);
     e.y_m += wi * particles_(kY, i);
     e.vx_m_s += wi * particles_(kVx, i);
@@ -228,31 +351,79 @@ void BodyParticleFilter::estimate_and_fold() {
     e.omega_rad_s += wi * particles_(kOmega, i);
   }
   e.theta_rad = std::atan2(s, c);
+  const double norm = std::hypot(c, s);
+  if (norm > 1e-12) {
+    est_cos_ = c / norm;
+    est_sin_ = s / norm;
+  }
   estimate_ = e;
 }
 
-void BodyParticleFilter::resample_systematic(std::mt19937_64& rng) {
-  // Low-variance (systematic) resampling: one uniform offset, N evenly spaced pointers.
-  std::uniform_real_distribution<double> u01(0.0, 1.0 / n_);
-  const double r = u01(rng);
+int BodyParticleFilter::kld_required(int bins) const {
+  // Fox (2003): n = (k − 1)/(2ε) · (1 − 2/(9(k − 1)) + sqrt(2/(9(k − 1)))·z)³.
+  if (bins <= 1) return n_min_;
+  const double k1 = bins - 1;
+  const double t = 2.0 / (9.0 * k1);
+  const double f = 1.0 - t + std::sqrt(t) * p_.kld_z;
+  const double n = k1 / (2.0 * p_.kld_epsilon) * f * f * f;
+  return n >= n_max_ ? n_max_ : static_cast<int>(std::ceil(n));
+}
+
+int BodyParticleFilter::count_bins(double offset) {
+  // The bins (x, y on a kld_bin_m grid; θ by its unit vector on a grid of kld_bin_rad, about that
+  // many radians of arc per cell) of the particles n_max systematic pointers would select.
+  bins_.clear();
+  const double inv_xy = 1.0 / p_.kld_bin_m, inv_t = 1.0 / p_.kld_bin_rad;
+  constexpr double kShift = 1 << 20;  // keeps the cell indices positive: floor by truncation
+  auto cell = [&](double v, double inv) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(v * inv + kShift)) & 0xFFFFF;
+  };
+  double cum = w_(0);
+  int j = 0, last = -1;
+  for (int i = 0; i < n_max_; ++i) {
+    const double target = (offset + i) / n_max_;
+    while (target > cum && j < n_ - 1) cum += w_(++j);
+    if (j == last) continue;
+    last = j;
+    const std::uint64_t key = cell(particles_(kX, j), inv_xy) |
+                              cell(particles_(kY, j), inv_xy) << 20 |
+                              (cell(particles_(kCos, j), inv_t) & 0x3FF) << 40 |
+                              (cell(particles_(kSin, j), inv_t) & 0x3FF) << 50;
+    bins_.insert(key);
+  }
+  return bins_.count();
+}
+
+void BodyParticleFilter::resample_systematic(int n_new, double offset) {
+  // Low-variance (systematic) resampling: one uniform offset, n_new evenly spaced pointers.
   double cum = w_(0);
   int j = 0;
-  for (int i = 0; i < n_; ++i) {
-    const double target = r + static_cast<double>(i) / n_;
+  for (int i = 0; i < n_new; ++i) {
+    const double target = (offset + i) / n_new;
     while (target > cum && j < n_ - 1) cum += w_(++j);
     scratch_.col(i) = particles_.col(j);
   }
   particles_.swap(scratch_);
-  log_w_.setZero();
-  w_.setConstant(1.0 / n_);
+  n_ = n_new;
+  log_w_.head(n_).setZero();
+  w_.head(n_).setConstant(1.0 / n_);
+}
+
+void BodyParticleFilter::flip() {
+  for (int i = 0; i < n_; ++i) {
+    particles_(kCos, i) = -particles_(kCos, i);
+    particles_(kSin, i) = -particles_(kSin, i);
+  }
+  estimate_.theta_rad = wrap_angle(estimate_.theta_rad + kPi);
+  est_cos_ = -est_cos_;
+  est_sin_ = -est_sin_;
 }
 
 bool BodyParticleFilter::apply_heading_hint(double yaw_rad) {
   // The head yaw tells front from back (the ellipse cannot): a body facing more than 90° away
   // from where the face looks is the same ellipse turned by π.
   if (std::abs(angle_diff(estimate_.theta_rad, yaw_rad)) <= 0.5 * kPi) return false;
-  for (int i = 0; i < n_; ++i) particles_(kTheta, i) = wrap_angle(particles_(kTheta, i) + kPi);
-  estimate_.theta_rad = wrap_angle(estimate_.theta_rad + kPi);
+  flip();
   return true;
 }
 

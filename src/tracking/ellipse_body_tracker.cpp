@@ -19,11 +19,8 @@ EllipseBodyTracker::EllipseBodyTracker(const BodyTrackerParams& params)
       rng_(params.seed) {
   const auto n = static_cast<std::size_t>(std::max(1, p_.max_tracks));
   filters_.reserve(n);
-  images_.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    filters_.emplace_back(p_);
-    images_.emplace_back(p_.cell_m, p_.image_half_size_m, p_.image_margin_m);
-  }
+  for (std::size_t i = 0; i < n; ++i) filters_.emplace_back(p_);
+  windows_.resize(n);
   tracks_.resize(n);
   status_.reserve(n);
   centres_.resize(n);
@@ -70,10 +67,11 @@ void EllipseBodyTracker::update_tracks(double dt_s) {
     for (std::size_t j = 0; j < n; ++j) {
       if (j != i && tracks_[j].alive) others_[static_cast<std::size_t>(others++)] = centres_[j];
     }
-    // The distance image around where the body will be after this step.
+    // The rays across where the body will be after this step.
     const BodyState& e = filters_[i].estimate();
-    images_[i].build(points_, {e.x_m + e.vx_m_s * dt_s, e.y_m + e.vy_m_s * dt_s});
-    t.last = filters_[i].update(dt_s, laser_, points_, images_[i], others_.data(), others, rng_);
+    build_beam_window(laser_, points_, {e.x_m + e.vx_m_s * dt_s, e.y_m + e.vy_m_s * dt_s},
+                      others_.data(), others, p_, windows_[i]);
+    t.last = filters_[i].update(dt_s, laser_, points_, windows_[i], others_.data(), others, rng_);
     if (hint_yaw_rad_ && t.id == target_) filters_[i].apply_heading_hint(*hint_yaw_rad_);
     ++t.age;
     if (t.last.occluded) {
@@ -105,9 +103,9 @@ void EllipseBodyTracker::update_tracks(double dt_s) {
     Track& t = tracks_[i];
     if (!t.alive) continue;
     const BodyState& e = filters_[i].estimate();
-    const double r = std::hypot(e.x_m - laser_.pose.x_m, e.y_m - laser_.pose.y_m);
+    const double r = std::hypot(e.x_m - laser_.pose().x_m, e.y_m - laser_.pose().y_m);
     if (t.misses >= p_.death_misses || t.occluded_scans >= kOccludedLifeFactor * p_.death_misses ||
-        r > p_.tracking_distance_m + p_.image_margin_m) {
+        r > p_.tracking_distance_m + p_.leave_margin_m) {
       t.alive = false;
     }
     if (t.alive) status_.push_back(TrackStatus{t.id, t.last, t.misses, t.age});
@@ -147,7 +145,7 @@ void EllipseBodyTracker::find_clusters() {
           edge_is_free(s0, -1) && edge_is_free(s1, +1)) {
         const Eigen::Vector2d centroid = sum / static_cast<double>(count);
         // The laser sees the near side; the body's centre is about one depth semi-axis behind.
-        Eigen::Vector2d ray = centroid - laser_.pose.position();
+        Eigen::Vector2d ray = centroid - laser_.pose().position();
         const double len = ray.norm();
         if (len > 1e-6) ray /= len;
         clusters_[cluster_count_++].centre_m = centroid + p_.depth_semi_axis_m * ray;
@@ -218,7 +216,7 @@ void EllipseBodyTracker::update_candidates() {
       tracks_[i] = Track{};
       tracks_[i].alive = true;
       tracks_[i].id = next_id_++;
-      filters_[i].init(c.centre_m.x(), c.centre_m.y(), laser_.pose.position(), rng_);
+      filters_[i].init(c.centre_m.x(), c.centre_m.y(), laser_.pose().position(), rng_);
       c.alive = false;
       break;
     }
@@ -235,7 +233,7 @@ void EllipseBodyTracker::select_target() {
       return;
     }
     const BodyState& e = filters_[i].estimate();
-    const double r = std::hypot(e.x_m - laser_.pose.x_m, e.y_m - laser_.pose.y_m);
+    const double r = std::hypot(e.x_m - laser_.pose().x_m, e.y_m - laser_.pose().y_m);
     if (target_ == 0 || r < best_r) {
       target_ = tracks_[i].id;
       best_r = r;
@@ -257,7 +255,7 @@ void EllipseBodyTracker::fill(BodySet& out) const {
     BodyEstimate& b = out.bodies[out.count++];
     b.id = tracks_[i].id;
     b.pose = Pose2{e.x_m, e.y_m, wrap_angle(e.theta_rad)};
-    b.distance_m = std::hypot(e.x_m - laser_.pose.x_m, e.y_m - laser_.pose.y_m);
+    b.distance_m = std::hypot(e.x_m - laser_.pose().x_m, e.y_m - laser_.pose().y_m);
     b.confidence = std::clamp(tracks_[i].confidence, 0.0, 1.0);
   };
   for (std::size_t i = 0; i < tracks_.size(); ++i) {

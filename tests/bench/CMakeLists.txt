@@ -9,3 +9,8 @@ target_compile_options(bench_tracking PRIVATE -Wno-mismatched-new-delete)  # cou
 add_executable(bench_output bench_output.cpp)
 target_link_libraries(bench_output PRIVATE eyecontact_options eyecontact::output benchmark::benchmark_main)
 include(${CMAKE_CURRENT_SOURCE_DIR}/vision.cmake)
+# The BTM's accuracy table (a measuring tool, not a benchmark library user): docs/tracking.md.
+add_executable(btm_accuracy btm_accuracy.cpp)
+target_link_libraries(btm_accuracy PRIVATE eyecontact_options eyecontact::tracking eyecontact::devices
+  eyecontact::sim)
+target_include_directories(btm_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -20,7 +20,7 @@ using eyecontact::test::SynthBody;
 void BM_TrackerUpdate(benchmark::State& state) {
   const auto people = static_cast<int>(state.range(0));
   BodyTrackerParams p;
-  p.particles = static_cast<int>(state.range(1));
+  if (state.range(1) > 0) p.particles = static_cast<int>(state.range(1));
   EllipseBodyTracker tracker(p);
   ScanSynth synth(p.laser_pose, eyecontact::test::SynthRoom{}, 1);
   std::vector<SynthBody> bodies{{1.5, -0.4, 3.0}, {2.3, 0.6, -2.8}};
@@ -33,23 +33,29 @@ void BM_TrackerUpdate(benchmark::State& state) {
   if (out.count != people) state.SkipWithError("tracks not born");
   std::size_t k = 10;
   std::uint32_t seq = 10;
+  long in_use = 0;
   for (auto _ : state) {
     LaserScan& s = scans[k % scans.size()];
     s.stamp = std::chrono::milliseconds(100) * seq++;  // time keeps moving forward
     tracker.update(s, out);
     benchmark::DoNotOptimize(out);
+    for (const eyecontact::TrackStatus& st : tracker.status()) in_use += st.step.particles;
     ++k;
   }
   state.counters["bodies"] = out.count;
+  state.counters["particles_in_use"] = benchmark::Counter(
+      static_cast<double>(in_use) / static_cast<double>(state.iterations() * people));
 }
 
-// Issue 4's figure: one filter update of one person on a full 682-point scan, at 250, 1000 and
-// 4000 particles, and the heap allocations it makes (must be 0).
+// One filter update of one person on a full 682-point scan at a fixed particle count (250, 1000,
+// 4000: min_particles = particles, so KLD-sampling keeps it), and the heap allocations it makes
+// (must be 0). BM_TrackerUpdate runs the default configuration, whose count adapts.
 void BM_FilterUpdate(benchmark::State& state) {
   using eyecontact::test_support::g_allocations;
   using eyecontact::test_support::t_counting;
   BodyTrackerParams p;
   p.particles = static_cast<int>(state.range(0));
+  p.min_particles = p.particles;
   EllipseBodyTracker tracker(p);
   ScanSynth synth(p.laser_pose, eyecontact::test::SynthRoom{}, 1);
   const std::vector<SynthBody> bodies{{1.5, -0.4, 3.0}};
@@ -78,9 +84,9 @@ void BM_FilterUpdate(benchmark::State& state) {
 BENCHMARK(BM_FilterUpdate)->ArgName("particles")->Arg(250)->Arg(1000)->Arg(4000)->Unit(
     benchmark::kMicrosecond);
 BENCHMARK(BM_TrackerUpdate)
-    ->ArgNames({"people", "particles"})
-    ->Args({1, 600})
-    ->Args({2, 600})
+    ->ArgNames({"people", "max_particles"})  // 0: the default (body.particles)
+    ->Args({1, 0})
+    ->Args({2, 0})
     ->Args({2, 1000})
     ->Unit(benchmark::kMicrosecond);
 

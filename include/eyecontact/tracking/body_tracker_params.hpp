@@ -23,7 +23,7 @@ struct BodyTrackerParams {
   // --- body model (paper §4.2: the body is an ellipse seen at shoulder height) ----------------
   double shoulder_semi_axis_m = BodyConfig{}.shoulder_semi_axis_m;  // a: half shoulder width
   double depth_semi_axis_m = BodyConfig{}.depth_semi_axis_m;  // b: half chest depth, along θ
-  int evaluation_points = 36;          // points on the contour; the visible ones are evaluated
+  int evaluation_points = 36;          // points on the contour for α; the visible ones count
   // σ_d of α = exp(−d_max²/σ_d) (paper §4.2), in m². (3 cm)² keeps α ≈ 0.4 for the URG's ~1 cm
   // noise plus the 1 cm distance-image cell, and still separates a fit from a 5 cm miss.
   double sigma_d_m2 = BodyConfig{}.sigma_d_m * BodyConfig{}.sigma_d_m;
@@ -39,15 +39,40 @@ struct BodyTrackerParams {
   // the fit.
   double min_incidence_cos = 0.25;
 
-  // --- distance image -----------------------------------------------------------------------
-  double cell_m = 0.01;            // 1 cm cells: below the URG's ±1 cm accuracy
-  double image_margin_m = 0.40;    // lookups saturate here: a lost cloud still feels the way back
-  // One image per track, centre ± this around its predicted position: the contour (a) plus the
-  // particles' spread (birth spread, a step of walking) plus the saturation margin.
-  double image_half_size_m = 0.60;
+  // The paper's α of the estimate (the track's confidence, its misses): nearest scan point
+  // distances saturate here, so a lost track still reads a finite d_max.
+  double alpha_saturation_m = 0.40;
 
-  // --- particle filter ----------------------------------------------------------------------
+  // --- beam model (beam_model.hpp, docs/tracking.md; not in the paper) ------------------------
+  // The particles' weights: every ray across the body's bearing ± (a + margin), both ways (range
+  // error of the rays that hit the body, how far the body's rays pass outside the ellipse, the
+  // chord of rays that looked through it).
+  double beam_window_margin_m = 0.10;
+  // At most this many rays per track (every stride-th step across the window; ≤ 64, the window's
+  // capacity): the cost of a particle is proportional to it.
+  int beam_max_rays = 32;
+  // σ of one ray's range error (URG-04LX: ±1 cm to 1 m, 1 % beyond, A6) and how many of the
+  // window's rays count as independent: neighbouring rays share the body's unmodelled shape
+  // (clothes, arms), so the likelihood is tempered to this many rays' worth of evidence.
+  double beam_sigma_m = 0.012;
+  double beam_independent_rays = 8.0;
+  double beam_clip_m = 0.06;          // one ray's term saturates here (an arm, a bag)
+  double beam_negative_weight = 1.0;  // weight of a ray that looked through the ellipse
+  // A track is dropped beyond tracking_distance_m + this (it walked out of the tracked range).
+  double leave_margin_m = 0.40;
+
+  // --- particle filter ---------------------------------------------------------------------
+  // The most particles per person (body.particles). How many are in use adapts (KLD-sampling,
+  // Fox 2003): at each resampling, the number that bounds the KL distance between the particles
+  // and the posterior by kld_epsilon with probability 1 − δ (kld_z its upper quantile), over
+  // bins of kld_bin_m × kld_bin_m × kld_bin_rad, never fewer than min_particles. A still person
+  // needs a few bins, so few particles; a turn or a birth spreads the cloud and gets up to all.
   int particles = BodyConfig{}.particles;
+  int min_particles = 100;
+  double kld_epsilon = 0.04;
+  double kld_z = 2.326;  // δ = 0.01
+  double kld_bin_m = 0.05;
+  double kld_bin_rad = deg_to_rad(6.0);
   double resample_ess_fraction = 0.5;   // systematic resampling when ESS < fraction·N
   double velocity_damping_tau_s = 3.0;  // a seated / slowly walking person: v decays to 0
   double accel_noise_m_s2 = 1.5;        // random acceleration (walking starts/stops)
@@ -80,6 +105,15 @@ struct BodyTrackerParams {
 
   // --- orientation (the ellipse cannot tell front from back) -----------------------------------
   double hint_min_confidence = 0.5;    // head-yaw hints below this are ignored
+  // A walking person faces where they go (not in the paper): the heading of the track's velocity
+  // is evidence for θ, a von Mises term of width heading_sigma_rad weighted by v²/(v² + v0²),
+  // v0 = heading_speed_m_s, so it vanishes for a person standing or seated. Walking faster than
+  // heading_flip_speed_m_s for heading_flip_scans scans with the back ahead flips the cloud by π
+  // (front from back by motion).
+  double heading_speed_m_s = 0.30;
+  double heading_sigma_rad = deg_to_rad(12.0);
+  double heading_flip_speed_m_s = 0.35;
+  int heading_flip_scans = 3;
 
   std::uint64_t seed = SimConfig{}.seed;  // sim.seed: same seed, same tracks
 

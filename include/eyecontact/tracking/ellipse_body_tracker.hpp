@@ -1,6 +1,6 @@
 #pragma once
 // BTM (paper §4.2): scans → up to two tracked bodies. EllipseBodyTracker owns the
-// scan conversion, the distance image, one particle filter per person and the track manager
+// scan conversion, each track's beam window, one particle filter per person and the track manager
 // (clustering of unexplained points, birth after N scans, death after M misses, stable ids,
 // target selection). Deterministic: one std::mt19937_64 seeded from the params, no clock reads
 // (dt comes from the scan stamps), no threads. All buffers are sized in the constructor.
@@ -13,7 +13,7 @@
 #include "eyecontact/tracking/body_filter.hpp"
 #include "eyecontact/tracking/body_tracker.hpp"
 #include "eyecontact/tracking/body_tracker_params.hpp"
-#include "eyecontact/tracking/distance_image.hpp"
+#include "eyecontact/tracking/beam_model.hpp"
 #include "eyecontact/tracking/scan_points.hpp"
 
 namespace eyecontact {
@@ -44,7 +44,7 @@ class EllipseBodyTracker final : public BodyTracker {
   // Diagnostics of the last update, one per live track.
   const std::vector<TrackStatus>& status() const { return status_; }
   const ScanPoints& points() const { return points_; }
-  const DistanceImage& image(std::size_t slot) const { return images_[slot]; }
+  const BeamWindow& window(std::size_t slot) const { return windows_[slot]; }
   const BodyTrackerParams& params() const { return p_; }
 
  private:
@@ -80,7 +80,7 @@ class EllipseBodyTracker final : public BodyTracker {
   BodyTrackerParams p_;
   LaserGeometry laser_;
   ScanPoints points_;
-  std::vector<DistanceImage> images_;  // one per track slot
+  std::vector<BeamWindow> windows_;  // one per track slot
   std::mt19937_64 rng_;
   std::vector<BodyParticleFilter> filters_;
   std::vector<Track> tracks_;

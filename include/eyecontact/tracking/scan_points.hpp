@@ -13,19 +13,34 @@
 
 namespace eyecontact {
 
-// Where the laser is and how its steps map to angles.
-struct LaserGeometry {
-  Pose2 pose;                 // room frame
-  int steps_per_rev = 1024;   // ARES (A8)
-  int front_step = 384;       // AFRT (A8)
-  double min_range_m = 0.020;
-  double max_range_m = 5.6;
-
+// Where the laser is and how its steps map to angles. The room-frame direction of every step's
+// ray is a table made once here, so that turning a scan into points, and the beam model, need no
+// sin/cos per scan.
+class LaserGeometry {
+ public:
+  explicit LaserGeometry(const Pose2& pose = {}, int steps_per_rev = 1024, int front_step = 384,
+                         double min_range_m = 0.020, double max_range_m = 5.6);
   static LaserGeometry from(const BodyTrackerParams& p);
+
+  const Pose2& pose() const { return pose_; }
+  int steps_per_rev() const { return steps_per_rev_; }  // ARES (A8)
+  int front_step() const { return front_step_; }        // AFRT (A8)
+  double min_range_m() const { return min_range_m_; }
+  double max_range_m() const { return max_range_m_; }
+
   double step_to_rad(int step) const;  // sensor frame, CCW from straight ahead
   double rad_per_step() const;
   // The step whose ray passes nearest to room point p (may be outside the scanned range).
   int step_of(const Eigen::Vector2d& p_room) const;
+  // Unit direction of step s's ray in the room frame, s in 0..LaserScan::kMaxSteps − 1.
+  double dir_x(int s) const { return dir_x_[static_cast<std::size_t>(s)]; }
+  double dir_y(int s) const { return dir_y_[static_cast<std::size_t>(s)]; }
+
+ private:
+  Pose2 pose_;
+  int steps_per_rev_, front_step_;
+  double min_range_m_, max_range_m_;
+  std::array<double, LaserScan::kMaxSteps> dir_x_{}, dir_y_{};
 };
 
 struct ScanPoints {
@@ -33,8 +48,11 @@ struct ScanPoints {
   std::array<Eigen::Vector2d, LaserScan::kMaxSteps> room_m{};
   std::array<std::uint16_t, LaserScan::kMaxSteps> step{};
   std::size_t count = 0;
-  // Every valid return up to the laser's max range, per step (0 = no return or not scanned),
-  // for the occlusion test of the evaluation points.
+  // What each step saw, for the occlusion tests and the beam model: every valid return up to the
+  // laser's max range; kNothingM where it saw nothing within its range (the URG-04LX's code 0,
+  // "object possibly at 22 m", A8, or a value beyond DMAX); 0 for the other error codes (no
+  // answer: low intensity, strong reflection, …) and steps not scanned.
+  static constexpr float kNothingM = 22.0F;
   std::array<float, LaserScan::kMaxSteps> range_by_step_m{};
   // Index into room_m of each step's point, −1 when the step has none.
   std::array<std::int16_t, LaserScan::kMaxSteps> index_by_step{};

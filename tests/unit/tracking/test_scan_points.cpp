@@ -1,4 +1,4 @@
-// Scan → room points and the distance image (BTM steps 1–2).
+// Scan → room points (BTM step 1) and the paper's likelihood α of a contour.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -6,10 +6,7 @@
 #include <random>
 #include <span>
 
-#include <opencv2/imgproc.hpp>
-
 #include "eyecontact/tracking/body_filter.hpp"
-#include "eyecontact/tracking/distance_image.hpp"
 #include "eyecontact/tracking/scan_points.hpp"
 #include "test_support/scan_synth.hpp"
 
@@ -17,8 +14,7 @@ namespace eyecontact {
 namespace {
 
 TEST(ScanPoints, MapsStepsIntoTheRoomFrameAndDropsErrorCodesAndFarReturns) {
-  LaserGeometry g;
-  g.pose = Pose2{1.0, 2.0, deg_to_rad(90.0)};  // laser looks along +y of the room
+  const LaserGeometry g(Pose2{1.0, 2.0, deg_to_rad(90.0)});  // laser looks along +y of the room
   LaserScan s;
   s.first_step = 380;
   s.count = 9;
@@ -43,74 +39,15 @@ TEST(ScanPoints, MapsStepsIntoTheRoomFrameAndDropsErrorCodesAndFarReturns) {
   const double a = deg_to_rad(90.0) + 4.0 * 2.0 * kPi / 1024.0;
   EXPECT_NEAR(pts.room_m[2].x(), 1.0 + 2.0 * std::cos(a), 1e-9);
   EXPECT_NEAR(pts.room_m[2].y(), 2.0 + 2.0 * std::sin(a), 1e-9);
-  // The 4 m return still counts for occlusion; the one beyond DMAX does not.
+  // The 4 m return still counts for occlusion; beyond DMAX and code 0 saw nothing in range;
+  // the other codes say nothing.
   EXPECT_NEAR(pts.range_at(383), 4.0, 1e-6);
-  EXPECT_EQ(pts.range_at(385), 0.0);
+  EXPECT_EQ(pts.range_at(385), ScanPoints::kNothingM);
+  EXPECT_EQ(pts.range_at(386), ScanPoints::kNothingM);
+  EXPECT_EQ(pts.range_at(380), 0.0);
+  EXPECT_EQ(pts.range_at(381), 0.0);
   EXPECT_EQ(pts.range_at(379), -1.0);  // not scanned
   EXPECT_EQ(g.step_of(Eigen::Vector2d(1.0, 5.0)), 384);
-}
-
-TEST(DistanceImage, LookupIsTheDistanceToTheNearestScanPoint) {
-  ScanPoints pts;
-  pts.count = 2;
-  pts.room_m[0] = {1.0, 0.0};
-  pts.room_m[1] = {1.0, 0.5};
-  DistanceImage img(0.01, 0.6, 0.4);
-  img.build(pts, {1.0, 0.2});
-  EXPECT_EQ(img.points_inside(), 2);
-  EXPECT_NEAR(img.lookup({1.0, 0.0}), 0.0, 0.011);
-  EXPECT_NEAR(img.lookup({1.2, 0.0}), 0.2, 0.011);
-  EXPECT_NEAR(img.lookup({1.0, 0.3}), 0.2, 0.011);
-  EXPECT_NEAR(img.lookup({1.1, 0.1}), std::hypot(0.1, 0.1), 0.011);
-  EXPECT_NEAR(img.lookup_squared(1.1, 0.1), 0.02, 0.003);
-  EXPECT_NEAR(img.lookup({1.55, 0.2}), 0.4, 1e-6);  // 0.45 m away: saturated at the margin
-  EXPECT_DOUBLE_EQ(img.lookup({5.0, 5.0}), 0.4);   // outside the image: saturated
-  // Points outside the square around the centre do not count.
-  img.build(pts, {3.0, 3.0});
-  EXPECT_EQ(img.points_inside(), 0);
-  EXPECT_NEAR(img.lookup({3.0, 3.0}), 0.4, 1e-6);
-  pts.count = 0;
-  img.build(pts, {1.0, 0.0});
-  EXPECT_NEAR(img.lookup({1.0, 0.0}), 0.4, 1e-6);
-}
-
-TEST(DistanceImage, AgreesWithOpenCvsExactDistanceTransformCellForCell) {
-  // A synthetic scan's points near a body, and a random scatter: our EDT against
-  // cv::distanceTransform(DIST_L2, DIST_MASK_PRECISE), which is exact.
-  BodyTrackerParams p;
-  const LaserGeometry g = LaserGeometry::from(p);
-  test::ScanSynth synth(g.pose, test::SynthRoom{}, 5);
-  const std::array<test::SynthBody, 2> bodies{{{1.5, 0.0, kPi}, {1.8, 0.35, 2.0}}};
-  ScanPoints pts;
-  scan_to_points(synth.scan(bodies, 0), g, p.tracking_distance_m, pts);
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-0.6, 0.6);
-  for (int round = 0; round < 2; ++round) {
-    if (round == 1) {  // a scatter of isolated points instead
-      pts.count = 25;
-      for (std::size_t i = 0; i < pts.count; ++i) pts.room_m[i] = {1.5 + u(rng), u(rng)};
-    }
-    DistanceImage img(p.cell_m, p.image_half_size_m, p.image_margin_m);
-    img.build(pts, {1.5, 0.1});
-    ASSERT_GT(img.points_inside(), 10);
-    const int n = img.size_cells();
-    cv::Mat src(n, n, CV_8UC1, cv::Scalar(255));
-    for (int r = 0; r < n; ++r) {
-      for (int c = 0; c < n; ++c) {
-        if (img.cell_d2(c, r) == 0.0F) src.at<std::uint8_t>(r, c) = 0;
-      }
-    }
-    cv::Mat dist;
-    cv::distanceTransform(src, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-    double worst = 0.0;
-    for (int r = 0; r < n; ++r) {
-      for (int c = 0; c < n; ++c) {
-        const double ours = std::sqrt(static_cast<double>(img.cell_d2(c, r)));
-        worst = std::max(worst, std::abs(ours - dist.at<float>(r, c)));
-      }
-    }
-    EXPECT_LT(worst, 1e-3) << "round " << round;
-  }
 }
 
 TEST(ScanPoints, TheSectorTestMatchesTheStepRange) {
@@ -140,23 +77,21 @@ TEST(EllipseLikelihood, TheTrueEllipseFitsBestAndOnlyTheNearSideIsEvaluated) {
   const LaserGeometry g = LaserGeometry::from(p);
   ScanPoints pts;
   scan_to_points(scan, g, p.tracking_distance_m, pts);
-  DistanceImage img(p.cell_m, p.image_half_size_m, p.image_margin_m);
-  // Off the cell grid of the contour points, so both ellipses below read the same cells.
-  img.build(pts, {1.5037, 0.0041});
   EllipseLikelihood lik(p);
+  const int s0 = pts.first_step, s1 = pts.last_step;
   int visible = 0;
   double d_max = 0.0;
-  const double at_truth = lik.log_alpha(1.5, 0.0, kPi, g, pts, img, nullptr, 0, visible, d_max);
+  const double at_truth = lik.log_alpha(1.5, 0.0, kPi, g, pts, s0, s1, nullptr, 0, visible, d_max);
   EXPECT_LT(d_max, 0.015);
   EXPECT_GT(visible, 8);
   EXPECT_LT(visible, p.evaluation_points / 2 + 2);  // the near half only
   // Same ellipse turned by π: identical (the ambiguity §4 of the issue is about).
   int v2 = 0;
   double d2 = 0.0;
-  EXPECT_NEAR(lik.log_alpha(1.5, 0.0, 0.0, g, pts, img, nullptr, 0, v2, d2), at_truth, 1e-9);
+  EXPECT_NEAR(lik.log_alpha(1.5, 0.0, 0.0, g, pts, s0, s1, nullptr, 0, v2, d2), at_truth, 1e-9);
   // Shifted 5 cm or turned 30°: clearly worse.
-  EXPECT_LT(lik.log_alpha(1.55, 0.0, kPi, g, pts, img, nullptr, 0, v2, d2), at_truth - 1.0);
-  EXPECT_LT(lik.log_alpha(1.5, 0.0, kPi + deg_to_rad(30.0), g, pts, img, nullptr, 0, v2, d2), at_truth - 1.0);
+  EXPECT_LT(lik.log_alpha(1.55, 0.0, kPi, g, pts, s0, s1, nullptr, 0, v2, d2), at_truth - 1.0);
+  EXPECT_LT(lik.log_alpha(1.5, 0.0, kPi + deg_to_rad(30.0), g, pts, s0, s1, nullptr, 0, v2, d2), at_truth - 1.0);
 }
 
 }  // namespace
