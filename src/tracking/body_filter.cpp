@@ -11,6 +11,9 @@ namespace {
 // Fewer unoccluded evaluation points than this do not constrain (x, y, θ): three points of an
 // ellipse arc still leave it free to slide.
 constexpr int kMinVisiblePoints = 3;
+// Updates after a birth during which particles fold onto the birth's half circle (facing the
+// laser), not onto the cloud's axis: about what the cloud takes to gather (1 s at 10 Hz).
+constexpr int kBirthFoldUpdates = 10;
 
 // (cos, sin) of a small turn δ by its Taylor series (|δ| ≤ 1.2 rad: ω ≤ 120°/s over the longest
 // 0.5 s step plus noise; error < 1e-6 there, < 1e-12 for a usual step of a few degrees).
@@ -198,9 +201,10 @@ void BodyParticleFilter::init(double x_m, double y_m, const Eigen::Vector2d& las
   log_w_.head(n_).setZero();
   w_.head(n_).setConstant(1.0 / n_);
   estimate_ = BodyState{x_m, y_m, to_laser, 0.0, 0.0, 0.0};
-  est_cos_ = std::cos(to_laser);
-  est_sin_ = std::sin(to_laser);
+  est_cos_ = birth_cos_ = std::cos(to_laser);
+  est_sin_ = birth_sin_ = std::sin(to_laser);
   backwards_scans_ = 0;
+  updates_since_birth_ = 0;
 }
 
 void BodyParticleFilter::predict(double dt_s, std::mt19937_64& rng) {
@@ -247,8 +251,12 @@ BodyFilterStep BodyParticleFilter::update(double dt_s, const LaserGeometry& lase
   const double hx = speed > 1e-9 ? vx / speed : 1.0, hy = speed > 1e-9 ? vy / speed : 0.0;
 
   predict(dt_s, rng);
+  if (updates_since_birth_ < kBirthFoldUpdates) ++updates_since_birth_;
   BodyFilterStep step;
   step.particles = n_;
+  // KLD-sampling (Fox 2003) counts the bins of the predicted particles: the spread the motion
+  // model leaves before this scan's evidence, which is what the next resampling must cover.
+  const int n_next = std::clamp(kld_required(count_bins()), n_min_, n_max_);
   const double lx = laser.pose().x_m, ly = laser.pose().y_m;
   const double sep = p_.min_separation_m;
   const double sep2 = sep * sep;
@@ -303,11 +311,7 @@ BodyFilterStep BodyParticleFilter::update(double dt_s, const LaserGeometry& lase
     step.occluded = visible < kMinVisiblePoints;
   }
   if (step.ess < p_.resample_ess_fraction * n_) {
-    // One uniform offset for both passes: the bins of the particles a full-size systematic
-    // resampling keeps set the count (KLD-sampling), then the resampling itself.
-    const double offset = static_cast<double>(rng() >> 11) * 0x1.0p-53;
-    const int n_new = std::clamp(kld_required(count_bins(offset)), n_min_, n_max_);
-    resample_systematic(n_new, offset);
+    resample_systematic(n_next, static_cast<double>(rng() >> 11) * 0x1.0p-53);
     step.resampled = true;
   } else {
     lw = w.array().log();  // keep the normalised weights for the next product
@@ -331,6 +335,13 @@ void BodyParticleFilter::estimate_and_fold() {
   if (ax * est_cos_ + ay * est_sin_ < 0.0) {
     ax = -ax;
     ay = -ay;
+  }
+  // Right after a birth the cloud still spans the half circle and its axis means little: fold
+  // onto the birth's prior (facing the laser) instead, or a person born turned 55° away could be
+  // folded onto the far side of a wrong axis and kept there by continuity.
+  if (updates_since_birth_ < kBirthFoldUpdates) {
+    ax = birth_cos_;
+    ay = birth_sin_;
   }
   double s = 0.0, c = 0.0;
   BodyState e{};
@@ -369,22 +380,16 @@ int BodyParticleFilter::kld_required(int bins) const {
   return n >= n_max_ ? n_max_ : static_cast<int>(std::ceil(n));
 }
 
-int BodyParticleFilter::count_bins(double offset) {
-  // The bins (x, y on a kld_bin_m grid; θ by its unit vector on a grid of kld_bin_rad, about that
-  // many radians of arc per cell) of the particles n_max systematic pointers would select.
+int BodyParticleFilter::count_bins() {
+  // Bins of x, y on a kld_bin_m grid and of θ by its unit vector on a grid of kld_bin_rad (about
+  // that many radians of arc per cell).
   bins_.clear();
   const double inv_xy = 1.0 / p_.kld_bin_m, inv_t = 1.0 / p_.kld_bin_rad;
   constexpr double kShift = 1 << 20;  // keeps the cell indices positive: floor by truncation
   auto cell = [&](double v, double inv) {
     return static_cast<std::uint64_t>(static_cast<std::int64_t>(v * inv + kShift)) & 0xFFFFF;
   };
-  double cum = w_(0);
-  int j = 0, last = -1;
-  for (int i = 0; i < n_max_; ++i) {
-    const double target = (offset + i) / n_max_;
-    while (target > cum && j < n_ - 1) cum += w_(++j);
-    if (j == last) continue;
-    last = j;
+  for (int j = 0; j < n_; ++j) {
     const std::uint64_t key = cell(particles_(kX, j), inv_xy) |
                               cell(particles_(kY, j), inv_xy) << 20 |
                               (cell(particles_(kCos, j), inv_t) & 0x3FF) << 40 |

@@ -44,6 +44,7 @@ bool set_param(BodyTrackerParams& p, const std::string& name, double v) {
       {"heading_speed_m_s", &p.heading_speed_m_s},
       {"kld_epsilon", &p.kld_epsilon},
       {"kld_bin_m", &p.kld_bin_m},
+      {"kld_z", &p.kld_z},
       {"accel_noise_m_s2", &p.accel_noise_m_s2}};
   if (auto it = direct.find(name); it != direct.end()) {
     *it->second = v;

@@ -122,7 +122,7 @@ class BodyParticleFilter {
   void predict(double dt_s, std::mt19937_64& rng);
   void estimate_and_fold();
   void flip();
-  int count_bins(double offset);
+  int count_bins();
   void resample_systematic(int n_new, double offset);
 
   BodyTrackerParams p_;
@@ -133,6 +133,8 @@ class BodyParticleFilter {
   Eigen::VectorXd log_w_, w_;
   BodyState estimate_;
   double est_cos_ = 1.0, est_sin_ = 0.0;
+  double birth_cos_ = 1.0, birth_sin_ = 0.0;  // facing the laser, from where the track was born
+  int updates_since_birth_ = 0;
   int backwards_scans_ = 0;
   KldBins bins_;
 };

@@ -71,8 +71,8 @@ struct BodyTrackerParams {
   int min_particles = 100;
   double kld_epsilon = 0.04;
   double kld_z = 2.326;  // δ = 0.01
-  double kld_bin_m = 0.05;
-  double kld_bin_rad = deg_to_rad(6.0);
+  double kld_bin_m = 0.08;
+  double kld_bin_rad = deg_to_rad(10.0);
   double resample_ess_fraction = 0.5;   // systematic resampling when ESS < fraction·N
   double velocity_damping_tau_s = 3.0;  // a seated / slowly walking person: v decays to 0
   double accel_noise_m_s2 = 1.5;        // random acceleration (walking starts/stops)

@@ -126,6 +126,82 @@ TEST(BodyTracker, PersonWalkingAlongALineIsTracked) {
   EXPECT_LT(worst, 0.12);
 }
 
+TEST(BodyTracker, APersonBornTurnedAwayIsNotFoldedOntoTheFarSide) {
+  // Seated 1.2 m away, turned 55° from facing the laser (the simulated lab's participant looking
+  // at a painting out of view: no head hint). The birth's half circle holds the truth; the cloud
+  // must gather there, not on the same ellipse turned by π.
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const double theta = wrap_angle(kPi + deg_to_rad(55.0) * (seed % 2 == 0 ? 1.0 : -1.0));
+    const auto frames = run([&](int) { return std::vector<SynthBody>{{1.2, 0.0, theta}}; }, 40,
+                            seed);
+    for (std::size_t k = 20; k < frames.size(); ++k) {
+      ASSERT_EQ(frames[k].out.count, 1) << "seed " << seed << " scan " << k;
+      EXPECT_LT(std::abs(angle_diff(frames[k].out.bodies[0].pose.yaw_rad, theta)),
+                deg_to_rad(15.0))
+          << "seed " << seed << " scan " << k;
+    }
+  }
+}
+
+TEST(BodyTracker, WalkingOnWithTheBackAheadFlipsTheCloud) {
+  // Born facing away (walking away from the laser, so the birth's half circle is wrong): the
+  // motion says where the front is within a couple of seconds of walking.
+  auto scene = [](int k) {
+    const double x = 1.0 + 0.05 * std::max(0, k - 10);  // 0.5 m/s away from the laser
+    return std::vector<SynthBody>{{x, 0.2, 0.0}};
+  };
+  const auto frames = run(scene, 40, 3);
+  int flips = 0;
+  for (const Frame& f : frames) {
+    for (const TrackStatus& st : f.status) flips += st.step.flipped_by_motion ? 1 : 0;
+  }
+  EXPECT_GE(flips, 1);
+  for (std::size_t k = 30; k < frames.size(); ++k) {
+    ASSERT_EQ(frames[k].out.count, 1);
+    EXPECT_LT(std::abs(angle_diff(frames[k].out.bodies[0].pose.yaw_rad, 0.0)), deg_to_rad(20.0))
+        << "scan " << k;
+  }
+}
+
+TEST(BodyTracker, AnUncertainTrackGetsMoreParticlesThanAStillOne) {
+  // KLD-sampling counts the bins of the predicted particles: a person in plain view keeps a
+  // tight cloud and a moderate count; one the laser lost for half a second (a dropout of the
+  // body's returns) comes back from a spread cloud and gets more, up to body.particles.
+  BodyTrackerParams p;
+  auto corrupt_from = [](int k) { return k >= 40 && k < 45; };
+  int k_now = 0;
+  auto before = [&](int k, const std::vector<SynthBody>&, EllipseBodyTracker&) { k_now = k; };
+  auto corrupt = [&](LaserScan& s, std::mt19937_64&) {
+    if (!corrupt_from(k_now + 1)) return;  // `corrupt` runs before `before` for the same scan
+    for (std::size_t i = 0; i < s.count; ++i) {
+      if (s.ranges_mm[i] < 2500) s.ranges_mm[i] = 1;  // error code: the body's returns are gone
+    }
+  };
+  const auto frames = run([](int) { return std::vector<SynthBody>{{1.5, 0.0, kPi}}; }, 60, 5, p,
+                          before, corrupt);
+  double still = 0.0;
+  int after = 0, max_seen = 0;
+  for (std::size_t k = 20; k < 40; ++k) still += frames[k].status.at(0).step.particles / 20.0;
+  for (std::size_t k = 45; k < 52; ++k) {
+    after = std::max(after, frames[k].status.at(0).step.particles);
+  }
+  for (const Frame& f : frames) {
+    for (const TrackStatus& st : f.status) {
+      EXPECT_GE(st.step.particles, p.min_particles);
+      EXPECT_LE(st.step.particles, p.particles);
+      max_seen = std::max(max_seen, st.step.particles);
+    }
+  }
+  std::printf("[ measured ] particles in use: %.0f in plain view, up to %d after a 0.5 s dropout "
+              "(bounds %d..%d)\n",
+              still, after, p.min_particles, p.particles);
+  EXPECT_EQ(max_seen, p.particles);  // the birth takes them all
+  EXPECT_LT(still, 0.8 * p.particles);
+  EXPECT_GT(after, 1.3 * still);
+  ASSERT_EQ(frames.back().out.count, 1);
+  EXPECT_NEAR(frames.back().out.bodies[0].pose.x_m, 1.5, 0.03);
+}
+
 struct TurnResult {
   double rms_deg = 0.0, max_deg = 0.0, max_unhinted_deg = 0.0;
   int hinted = 0, scans = 0;
