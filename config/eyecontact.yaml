@@ -71,8 +71,8 @@ body:                     # body tracking (BTM, paper §4.2): ellipse model + pa
   tracking_distance_m: 3.0      # 0.5 … 5.6: scan points farther away are ignored (paper: 3 m)
   shoulder_semi_axis_m: 0.23    # 0.1 … 0.5: half the shoulder width of an adult
   depth_semi_axis_m: 0.12       # 0.05 … 0.4: half the chest depth
-  sigma_d_m: 0.03               # 0.005 … 0.5: likelihood alpha = exp(-d_max^2 / sigma_d_m^2)
-  particles: 600                # 20 … 10000 per tracked person
+  sigma_d_m: 0.03               # 0.005 … 0.5: the track's confidence alpha = exp(-d_max^2 / sigma_d_m^2)
+  particles: 600                # 20 … 10000: the most per tracked person (KLD-sampling uses 100 … this many)
   max_tracks: 2                 # 1 … 2 (paper Table 1: two people)
   birth_scans: 3                # 1 … 100 consistent scans before a track is born
   death_misses: 10              # 1 … 1000 missed scans before it ends (10 = 1 s at 10 Hz)

@@ -39,9 +39,9 @@ output:
 # static one (SR) at their left; the paintings are listed under sim.paintings
 # (config/eyecontact.yaml documents every key).
 body:
-  particles: 200          # per person (the robot's config: 600). A seated participant is tracked
-                          # to ≈ 12 mm / 5.5° RMS with 200 against ≈ 10 mm / 5° with 600
-                          # (docs/simulation.md), at a third of the CPU: a study is 192 sessions
+  particles: 200          # the most per person (the robot's config: 600). The seated participant
+                          # is tracked to ≈ 8 mm / 3° RMS with 200 as with 600 (docs/tracking.md),
+                          # at half the CPU: a study is 192 sessions
 
 frames:
   camera:     {x_m: 0.1, y_m: 0.0, yaw_deg: 0}      # on the laser's tripod, facing the seat

@@ -305,8 +305,9 @@ void describe(V& v, Config& c) {
     v.number("depth_semi_axis_m", c.body.depth_semi_axis_m, 0.05, 0.4, "m",
              "ellipse half-depth, front to back");
     v.number("sigma_d_m", c.body.sigma_d_m, 0.005, 0.5, "m",
-             "likelihood width: alpha = exp(-d_max^2 / sigma_d_m^2)");
-    v.integer("particles", c.body.particles, 20, 10000, "particles per tracked person");
+             "the track's confidence: alpha = exp(-d_max^2 / sigma_d_m^2)");
+    v.integer("particles", c.body.particles, 20, 10000,
+              "the most particles per tracked person (KLD-sampling uses 100 … this many)");
     v.integer("max_tracks", c.body.max_tracks, 1, 2, "people tracked at once");
     v.integer("birth_scans", c.body.birth_scans, 1, 100, "consistent scans before a new track");
     v.integer("death_misses", c.body.death_misses, 1, 1000, "missed scans before a track ends");

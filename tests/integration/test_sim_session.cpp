@@ -113,15 +113,17 @@ TrackError body_vs_truth(const std::vector<nlohmann::json>& ev) {
 }
 
 TEST(FastSim, BodyTracksAgreeWithTheParticipantsTruePose) {
-  for (const char* situation : {"CFOV", "OFOV"}) {
+  // The BTM's targets (docs/tracking.md): θ RMS ≤ 4°, position RMS ≤ 2 cm, in every situation
+  // (the body turned toward the robot for CFOV, away from the laser for OFOV).
+  for (const char* situation : {"CFOV", "NPFOV", "FPFOV", "OFOV"}) {
     test_support::TempDir dir;
     const fs::path s = run_fast(dir.path(), {"--seed", "5", "--situation", situation});
     const TrackError e = body_vs_truth(read_events(s / "events.jsonl"));
     // 10 Hz for 120 s, minus the filter's birth.
     EXPECT_GT(e.n, 1150) << situation;
-    EXPECT_LT(e.pos_rms_m, 0.030) << situation;
-    EXPECT_LT(e.pos_max_m, 0.120) << situation;
-    EXPECT_LT(e.theta_rms_deg, 10.0) << situation;
+    EXPECT_LT(e.pos_rms_m, 0.020) << situation;
+    EXPECT_LT(e.pos_max_m, 0.060) << situation;
+    EXPECT_LT(e.theta_rms_deg, 4.0) << situation;
     std::cout << "[ truth    ] " << situation << ": " << e.n << " scans, position RMS "
               << e.pos_rms_m * 1e3 << " mm (max " << e.pos_max_m * 1e3 << " mm), orientation RMS "
               << e.theta_rms_deg << "°\n";

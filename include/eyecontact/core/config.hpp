@@ -92,8 +92,8 @@ struct BodyConfig {
   double tracking_distance_m = 3.0;     // paper Table 1
   double shoulder_semi_axis_m = 0.23;   // half shoulder width of an adult
   double depth_semi_axis_m = 0.12;      // half chest depth
-  double sigma_d_m = 0.03;              // α = exp(−d_max²/σ_d), σ_d = sigma_d_m²
-  int particles = 600;
+  double sigma_d_m = 0.03;              // confidence α = exp(−d_max²/σ_d), σ_d = sigma_d_m²
+  int particles = 600;                  // the most per person; KLD-sampling adapts below it
   int max_tracks = 2;                   // paper Table 1: two people
   int birth_scans = 3;
   int death_misses = 10;
