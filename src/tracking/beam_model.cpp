@@ -11,6 +11,7 @@ void build_beam_window(const LaserGeometry& laser, const ScanPoints& scan,
                        int other_count, const BodyTrackerParams& p, BeamWindow& w) {
   w.count = 0;
   w.body_rays = 0;
+  w.body_count = 0;
   w.first_step = 0;
   w.last_step = -1;
   w.stride = 1;
@@ -24,19 +25,42 @@ void build_beam_window(const LaserGeometry& laser, const ScanPoints& scan,
     w.first_step = std::max(scan.first_step, centre_step - ds);
     w.last_step = std::min(scan.last_step, centre_step + ds);
   }
+  // The body rays first, then the others, each group padded to whole blocks: a block computes
+  // only its group's term.
+  std::array<int, BeamWindow::kMaxBeams> other_steps{};
+  int other_n = 0;
+  auto put = [&](int s, double r, bool body) {
+    const auto j = static_cast<std::size_t>(w.count++);
+    const double ux = laser.dir_x(s), uy = laser.dir_y(s);
+    w.ux[j] = static_cast<float>(ux);
+    w.uy[j] = static_cast<float>(uy);
+    w.range_m[j] = r > 0.0 ? static_cast<float>(r) : -1.0F;
+    w.qx[j] = static_cast<float>(std::max(r, 0.0) * ux);
+    w.qy[j] = static_cast<float>(std::max(r, 0.0) * uy);
+    w.body[j] = body ? 1.0F : 0.0F;
+  };
+  auto pad = [&] {
+    while (w.count % BeamWindow::kLanes != 0) {
+      const auto j = static_cast<std::size_t>(w.count++);
+      w.ux[j] = 1.0F;  // a ray that costs nothing in either group: no return, far from the body
+      w.uy[j] = 0.0F;
+      w.range_m[j] = -1.0F;
+      w.qx[j] = 0.0F;
+      w.qy[j] = 0.0F;
+      w.body[j] = 0.0F;
+    }
+  };
   if (w.last_step >= w.first_step) {
     const int span = w.last_step - w.first_step + 1;
-    const int max_rays = std::clamp(p.beam_max_rays, BeamWindow::kLanes, BeamWindow::kMaxBeams);
+    const int max_rays = std::clamp(p.beam_max_rays, BeamWindow::kLanes, BeamWindow::kMaxRays);
     w.stride = (span + max_rays - 1) / max_rays;
     const double support = p.shoulder_semi_axis_m + p.explained_margin_m;
     const double support2 = support * support;
-    for (int s = w.first_step; s <= w.last_step && w.count < max_rays; s += w.stride) {
-      const auto j = static_cast<std::size_t>(w.count++);
-      const double ux = laser.dir_x(s), uy = laser.dir_y(s);
+    for (int s = w.first_step, n = 0; s <= w.last_step && n < max_rays; s += w.stride, ++n) {
       const double r = scan.range_at(s);
       bool body = false;
       if (r > 0.0) {
-        const double qx = pose.x_m + r * ux, qy = pose.y_m + r * uy;
+        const double qx = pose.x_m + r * laser.dir_x(s), qy = pose.y_m + r * laser.dir_y(s);
         const double d2 = (qx - centre_m.x()) * (qx - centre_m.x()) +
                           (qy - centre_m.y()) * (qy - centre_m.y());
         body = d2 < support2;
@@ -45,25 +69,21 @@ void build_beam_window(const LaserGeometry& laser, const ScanPoints& scan,
           body = ox * ox + oy * oy >= d2;  // nearer to another body: theirs
         }
       }
-      w.ux[j] = static_cast<float>(ux);
-      w.uy[j] = static_cast<float>(uy);
-      w.range_m[j] = r > 0.0 ? static_cast<float>(r) : -1.0F;
-      w.qx[j] = static_cast<float>(std::max(r, 0.0) * ux);
-      w.qy[j] = static_cast<float>(std::max(r, 0.0) * uy);
-      w.body[j] = body ? 1.0F : 0.0F;
-      w.body_rays += body ? 1 : 0;
+      if (body) {
+        put(s, r, true);
+        ++w.body_rays;
+      } else {
+        other_steps[static_cast<std::size_t>(other_n++)] = s;
+      }
+    }
+    pad();
+    w.body_count = w.count;
+    for (int i = 0; i < other_n; ++i) {
+      const int s = other_steps[static_cast<std::size_t>(i)];
+      put(s, scan.range_at(s), false);
     }
   }
-  // Pad to whole blocks with rays that cost nothing: no return, not a body ray.
-  while (w.count % BeamWindow::kLanes != 0) {
-    const auto j = static_cast<std::size_t>(w.count++);
-    w.ux[j] = 1.0F;
-    w.uy[j] = 0.0F;
-    w.range_m[j] = -1.0F;
-    w.qx[j] = 0.0F;
-    w.qy[j] = 0.0F;
-    w.body[j] = 0.0F;
-  }
+  pad();
   for (std::size_t j = 0; j < static_cast<std::size_t>(w.count); ++j) {
     w.uxx[j] = w.ux[j] * w.ux[j];
     w.uyy[j] = w.uy[j] * w.uy[j];
@@ -106,26 +126,29 @@ EllipseRays BeamModel::prepare(double x_m, double y_m, double cos_t, double sin_
 }
 
 float BeamModel::cost(const BeamWindow& w, const EllipseRays& e) const {
-  // One block of kLanes rays at a time as fixed-size Eigen arrays: Eigen evaluates each line with
-  // SIMD packets (SSE2 on any x86-64, NEON on ARM), whatever the compiler's own vectoriser
-  // decides. The two conditions of a ray that is not the body's (it hits the ellipse; its return
-  // lies beyond it) are steep ramps from 0 to 1 built from min and max: no branch, no select.
+  // kLanes rays at a time as fixed-size Eigen arrays: Eigen evaluates each line with a SIMD
+  // packet (SSE2 on any x86-64, NEON on ARM), whatever the compiler's own vectoriser decides.
   using Block = Eigen::Array<float, BeamWindow::kLanes, 1>;
   using Rays = Eigen::Map<const Block>;
   Block acc = Block::Zero();
-  for (int j0 = 0; j0 < w.count; j0 += BeamWindow::kLanes) {
+  // Body rays: the Sampson distance of the return Q (scaled frame) from the unit circle,
+  // (|Q|² − 1) / (2·sqrt(Qx²/b² + Qy²/a²)) in metres. Padding (Q = 0) costs nothing: mine = 0.
+  for (int j0 = 0; j0 < w.body_count; j0 += BeamWindow::kLanes) {
     const auto at = static_cast<std::size_t>(j0);
-    const Rays ux(&w.ux[at]), uy(&w.uy[at]), uxx(&w.uxx[at]), uyy(&w.uyy[at]);
-    const Rays uxy2(&w.uxy2[at]), range(&w.range_m[at]), qx(&w.qx[at]), qy(&w.qy[at]);
-    const Rays mine(&w.body[at]);
-    // Body rays: the Sampson distance of the return Q (scaled frame) from the unit circle,
-    // (|Q|² − 1) / (2·sqrt(Qx²/b² + Qy²/a²)) in metres.
+    const Rays qx(&w.qx[at]), qy(&w.qy[at]), mine(&w.body[at]);
     const Block qsx = e.ox + e.cb * qx + e.sb * qy;
     const Block qsy = e.oy + e.ca * qy - e.sa * qx;
     const Block f = qsx.square() + qsy.square() - 1.0F;
     const Block grad2 = 4.0F * (qsx.square() * inv_b2_ + qsy.square() * inv_a2_);
-    const Block on_body = (f.square() / grad2).min(clip2_);
-    // Other rays: cast against the ellipse, A t² + 2B t + C = 0.
+    acc += mine * (f.square() / grad2).min(clip2_);
+  }
+  // Other rays: cast against the ellipse, A t² + 2B t + C = 0; the chord of a ray whose return
+  // lies beyond the ellipse (or that saw nothing). The two conditions (it hits; the return lies
+  // beyond) are steep ramps from 0 to 1 built from min and max: no branch, no select.
+  for (int j0 = w.body_count; j0 < w.count; j0 += BeamWindow::kLanes) {
+    const auto at = static_cast<std::size_t>(j0);
+    const Rays ux(&w.ux[at]), uy(&w.uy[at]), uxx(&w.uxx[at]), uyy(&w.uyy[at]);
+    const Rays uxy2(&w.uxy2[at]), range(&w.range_m[at]);
     const Block a = e.axx * uxx + e.ayy * uyy + e.axy * uxy2;
     const Block b = e.bx * ux + e.by * uy;
     const Block disc = b.square() - a * e.c;
@@ -136,8 +159,7 @@ float BeamModel::cost(const BeamWindow& w, const EllipseRays& e) const {
     // a millimetre (disc, in the scaled frame's units, above 1e-4) and the ellipse is ahead.
     const Block beyond = (err * 1e3F).max(0.0F).min(1.0F);
     const Block hit = (disc * 1e4F).max(0.0F).min(1.0F) * (b * -1e3F).max(0.0F).min(1.0F);
-    const Block through = hit * beyond * negative_weight_ * (2.0F * root * inv_a).square().min(clip2_);
-    acc += mine * on_body + (1.0F - mine) * through;
+    acc += hit * beyond * negative_weight_ * (2.0F * root * inv_a).square().min(clip2_);
   }
   return acc.sum();
 }

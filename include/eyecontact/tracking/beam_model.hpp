@@ -21,7 +21,7 @@
 // than a miss. The window of rays is a table made once per scan and track: up to kMaxBeams rays
 // across the body's predicted bearing ± its half-width, every stride-th step. The per-particle
 // cost is a loop over those rays in blocks of kLanes without branches or transcendental calls
-// (one division and one square root per ray, which the compiler vectorises), and no allocation.
+// (a division, and for the other rays a square root, per ray; SIMD packets), no allocation.
 
 #include <array>
 #include <cstdint>
@@ -34,10 +34,14 @@
 namespace eyecontact {
 
 struct BeamWindow {
-  static constexpr int kLanes = 8;
-  static constexpr int kMaxBeams = 64;  // a multiple of kLanes
-  int count = 0;        // rays in use, padded up to a multiple of kLanes with rays that cost 0
-  int body_rays = 0;    // of them, rays whose return lies on this body
+  static constexpr int kLanes = 4;       // one SIMD packet of floats
+  static constexpr int kMaxRays = 64;    // beam_max_rays is clamped to this
+  static constexpr int kMaxBeams = kMaxRays + 2 * kLanes;  // the rays and both groups' padding
+  // Rays [0, body_count) are body rays (then padding), [body_count, count) the others (then
+  // padding); each group padded to whole blocks of kLanes with rays that cost nothing.
+  int count = 0;
+  int body_count = 0;
+  int body_rays = 0;    // the body rays without the padding
   int first_step = 0, last_step = -1, stride = 1;  // the steps covered: first..last, every stride
   // Per ray: unit direction (room frame), its products (for A = uᵀMu), the measured range (m; −1
   // when the ray gave no return, which says nothing), the return relative to the laser

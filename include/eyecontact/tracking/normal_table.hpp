@@ -1,5 +1,5 @@
 #pragma once
-// Standard normal draws for the particle filter's prediction, without a transcendental call per
+// The particle filter's random numbers: its engine, and standard normal draws for the prediction, without a transcendental call per
 // draw: one 64-bit engine output gives two draws, each the inverse normal CDF Φ⁻¹(u) read from a
 // table of 4096 cells by linear interpolation (12 bits pick the cell, 20 bits the point inside it).
 // The table is computed once per process (Newton's method on std::erfc, to 1e-12); the tails are
@@ -11,9 +11,43 @@
 
 #include <array>
 #include <cstdint>
-#include <random>
 
 namespace eyecontact {
+
+// xoshiro256** (Blackman & Vigna, "Scrambled linear pseudorandom number generators", 2018), its
+// state seeded by SplitMix64 from one 64-bit seed: a few cycles per output where std::mt19937_64
+// refills a 2.5 KB state, and specified by its recurrence alone, so the same seed gives the same
+// tracks everywhere.
+class TrackerRandom {
+ public:
+  using result_type = std::uint64_t;
+  explicit TrackerRandom(std::uint64_t seed) {
+    for (std::uint64_t& word : s_) {
+      seed += 0x9E3779B97F4A7C15ull;
+      std::uint64_t z = seed;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      word = z ^ (z >> 31);
+    }
+  }
+  static constexpr result_type min() { return 0; }
+  static constexpr result_type max() { return ~result_type{0}; }
+  result_type operator()() {
+    const std::uint64_t out = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return out;
+  }
+
+ private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  std::array<std::uint64_t, 4> s_{};
+};
 
 class NormalTable {
  public:
@@ -32,7 +66,7 @@ class NormalTable {
     return lo + frac * (q_[cell + 1] - lo);
   }
   // Two independent draws from one engine output.
-  void draw2(std::mt19937_64& engine, float& a, float& b) const {
+  void draw2(TrackerRandom& engine, float& a, float& b) const {
     const std::uint64_t w = engine();
     a = from_bits(static_cast<std::uint32_t>(w >> 32));
     b = from_bits(static_cast<std::uint32_t>(w));

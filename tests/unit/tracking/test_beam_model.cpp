@@ -93,7 +93,15 @@ struct RayScene {
 TEST(BeamModel, TheWindowCoversTheBodyInWholeBlocks) {
   const RayScene s({1.5, 0.2, kPi}, false);
   EXPECT_EQ(s.window.count % BeamWindow::kLanes, 0);
-  EXPECT_LE(s.window.count, s.p.beam_max_rays);
+  EXPECT_EQ(s.window.body_count % BeamWindow::kLanes, 0);
+  EXPECT_LE(s.window.count, s.p.beam_max_rays + 2 * BeamWindow::kLanes);
+  // The body rays first, then the others.
+  for (int j = 0; j < s.window.count; ++j) {
+    const bool body = s.window.body[static_cast<std::size_t>(j)] != 0.0F;
+    if (body) {
+      EXPECT_LT(j, s.window.body_count) << j;
+    }
+  }
   // The window spans the body ± margin: (0.23 + 0.10) m at 1.5 m is ±12.7°, 73 steps of 0.35°;
   // at most beam_max_rays of them, every stride-th.
   const int span = s.window.last_step - s.window.first_step + 1;
@@ -112,7 +120,7 @@ TEST(BeamModel, TheWindowCoversTheBodyInWholeBlocks) {
   EXPECT_GT(past, 4);
   // Every ray at most beam_max_rays: with all 64 a near body gets every step.
   BodyTrackerParams wide = s.p;
-  wide.beam_max_rays = BeamWindow::kMaxBeams;
+  wide.beam_max_rays = BeamWindow::kMaxRays;
   BeamWindow w;
   build_beam_window(s.laser, s.points, {1.5, 0.2}, nullptr, 0, wide, w);
   EXPECT_EQ(w.stride, 2);
@@ -204,7 +212,7 @@ TEST(NormalTable, DrawsHaveTheStandardNormalsMomentsAndQuantiles) {
   EXPECT_NEAR(t.quantile(NormalTable::kCells * 3 / 4), 0.6744897502, 1e-6);  // Φ⁻¹(0.75)
   EXPECT_NEAR(t.quantile(NormalTable::kCells / 8), -1.1503493804, 1e-6);     // Φ⁻¹(0.125)
   EXPECT_NEAR(t.quantile(NormalTable::kCells / 64), -2.1538746941, 1e-6);    // Φ⁻¹(1/64)
-  std::mt19937_64 rng(7);
+  TrackerRandom rng(7);
   const int n = 1 << 20;
   double sum = 0.0, sum2 = 0.0, sum4 = 0.0;
   int below1 = 0, below_m2 = 0;
