@@ -57,6 +57,10 @@ class ParticleFilterStage final : public Stage {
     while (ch_.scans.try_pop(scan_)) {
       ++n;
       if (!tracker_) continue;  // scans without a tracker are consumed, not left to pile up
+      // The newest head pose since the last scan, while the face is seen: front from back.
+      if (ch_.heads_to_body.take(head_) && head_.visible) {
+        tracker_->set_heading_hint(head_.yaw_rad, head_.confidence);
+      }
       tracker_->update(scan_, bodies_);
       if (bodies_.stamp.count() == 0) bodies_.stamp = scan_.stamp;
       ch_.bodies.publish(bodies_);
@@ -109,6 +113,7 @@ class ParticleFilterStage final : public Stage {
   RecordSink* records_;
   Nanos origin_;
   LaserScan scan_;
+  HeadObservation head_;
   BodySet bodies_;
   std::size_t said_count_ = 0;
   std::uint32_t said_target_ = 0;
@@ -126,6 +131,7 @@ class CameraCaptureStage final : public Stage {
     if (!src_) return 0;
     if (!src_->read(head_, wait_)) return 0;
     ch_.heads.publish(head_);
+    ch_.heads_to_body.publish(head_);
     ch_.heads_to_srm.try_push(head_);
     ch_.srm_bell.ring();
     write_record(now);

@@ -5,7 +5,8 @@
 //   laser-capture ──scans(SPSC)──▶ particle-filter ──bodies(SPSC)──▶ srm ──situation(latest)──▶ loop
 //                                        └──────────bodies(latest)──────────────────────────▶ loop
 //   camera-capture ──heads(SPSC)──────────────────────────────────▶ srm
-//        └──────────────────────────────heads(latest)─────────────────────────────────────▶ loop
+//        ├──────────────────────────────heads(latest)─────────────────────────────────────▶ loop
+//        └──heads(latest)──▶ particle-filter  (the face's yaw tells the body's front from back)
 //   loop ──ptu_commands(SPSC)──▶ ptu-driver ──ptu_state(latest)──▶ loop
 //
 // Each thread's work is a Stage: a deterministic step(now) that handles what input is available.
@@ -44,6 +45,7 @@ struct Channels {
   LatestBox<BodySet> bodies;               // particle-filter -> loop
   SpscQueue<HeadObservation> heads_to_srm; // camera-capture -> srm
   LatestBox<HeadObservation> heads;        // camera-capture -> loop
+  LatestBox<HeadObservation> heads_to_body;  // camera-capture -> particle-filter (front/back)
   LatestBox<SituationEstimate> situation;  // srm -> loop
   SpscQueue<PtuCommand> ptu_commands;      // loop -> ptu-driver
   LatestBox<PtuState> ptu_state;           // ptu-driver -> loop

@@ -10,6 +10,9 @@ class BodyTracker {
  public:
   virtual ~BodyTracker() = default;
   virtual void update(const LaserScan& scan, BodySet& out) = 0;
+  // The HDTM's head yaw (room frame) while it sees the face: the ellipse cannot tell front from
+  // back, the face can. For the next update's target track.
+  virtual void set_heading_hint(double yaw_rad, double confidence) = 0;
 };
 
 }  // namespace eyecontact

@@ -36,7 +36,7 @@ class EllipseBodyTracker final : public BodyTracker {
 
   // The head's yaw in the room frame, from HDTM (only when the face is seen, |yaw rel. camera| <
   // 90°). Resolves the ellipse's front/back ambiguity of the target track at the next update.
-  void set_heading_hint(double yaw_rad, double confidence);
+  void set_heading_hint(double yaw_rad, double confidence) override;
   // Follow this id as the target; 0 (or an id that died) = the body nearest to the laser.
   void set_target(std::uint32_t id) { wanted_target_ = id; }
   std::uint32_t target_id() const { return target_; }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
@@ -36,7 +37,35 @@ class EchoTracker final : public BodyTracker {
     out.count = 1;
     out.bodies[0].id = 1;
     out.bodies[0].pose.x_m = scan.seq;
+    updates_after_hint.push_back(hinted);
+    hinted = false;
   }
+  void set_heading_hint(double yaw_rad, double confidence) override {
+    hint_yaw = yaw_rad;
+    hint_confidence = confidence;
+    hinted = true;
+  }
+  double hint_yaw = 0.0, hint_confidence = 0.0;
+  bool hinted = false;
+  std::vector<bool> updates_after_hint;
+};
+
+// One head observation per read, visible or not as scripted.
+class ScriptedHeads final : public HeadSource {
+ public:
+  bool read(HeadObservation& out, std::chrono::milliseconds) override {
+    if (next_ >= visible.size()) return false;
+    out = HeadObservation{};
+    out.visible = visible[next_];
+    out.yaw_rad = 0.1 * static_cast<double>(next_);
+    out.confidence = 0.9;
+    ++next_;
+    return true;
+  }
+  std::vector<bool> visible;
+
+ private:
+  std::size_t next_ = 0;
 };
 
 class CountingSrm final : public SituationRecognizer {
@@ -126,6 +155,23 @@ TEST(Pipeline, ThreadsCarryDataFromLaserToLoopAndStopCleanly) {
   EXPECT_EQ(srm.bodies, 200);
   EXPECT_EQ(ch.scans.dropped(), 0u);
   EXPECT_EQ(p.worker(0)->items(), 200u);  // laser-capture handled every scan
+}
+
+TEST(Pipeline, TheFacesYawReachesTheBodyTrackerWhileTheFaceIsSeen) {
+  // Lockstep: each step_all() moves one scan and one head observation through. The tracker gets
+  // the head's yaw as its front/back hint before the update of the same tick, and only when the
+  // face is visible.
+  SteadyClock clock;
+  CountingLaser laser(4);
+  EchoTracker tracker;
+  ScriptedHeads heads;
+  heads.visible = {true, false, true, false};
+  Pipeline p(QueueConfig{}, Components{&laser, &tracker, &heads, nullptr, nullptr}, clock);
+  for (int k = 0; k < 4; ++k) p.step_all(Nanos{k});
+  ASSERT_EQ(tracker.updates_after_hint.size(), 4u);
+  EXPECT_EQ(tracker.updates_after_hint, (std::vector<bool>{true, false, true, false}));
+  EXPECT_DOUBLE_EQ(tracker.hint_yaw, 0.2);  // the third observation's
+  EXPECT_DOUBLE_EQ(tracker.hint_confidence, 0.9);
 }
 
 TEST(Pipeline, StopIsPromptEvenWhenEveryThreadIsIdle) {
