@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -14,7 +15,12 @@ RecordWriter::RecordWriter(Options options, const Clock& session_clock, Nanos or
     : options_(std::move(options)),
       clock_(session_clock),
       origin_(origin),
-      queue_(options_.queue_capacity) {
+      // Batched writing needs no queue (a token one: the type has no empty state).
+      queue_(options_.batch_bytes > 0 ? 2 : options_.queue_capacity) {
+  if (options_.batch_bytes > 0) {
+    options_.batch_bytes = std::max(options_.batch_bytes, 2 * Record::kCapacity);
+    batch_ = std::make_unique_for_overwrite<char[]>(options_.batch_bytes);
+  }
   fd_ = ::open(options_.path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) {
     throw RecordError("cannot open the experiment record " + options_.path +
@@ -29,12 +35,13 @@ RecordWriter::~RecordWriter() {
 }
 
 void RecordWriter::start() {
-  if (thread_.joinable()) return;
+  if (batched() || thread_.joinable()) return;  // batched: written by the submitting thread
   thread_ = std::thread([this] { run(); });
 }
 
 bool RecordWriter::submit(Record& record) {
   submitted_.fetch_add(1, std::memory_order_relaxed);
+  if (batched()) return submit_batched(record);
   if (record.overflowed()) {
     lost_too_long_.fetch_add(1, std::memory_order_relaxed);
     doorbell_.ring();
@@ -56,8 +63,70 @@ bool RecordWriter::submit(Record& record) {
   return true;
 }
 
+bool RecordWriter::submit_batched(Record& record) {
+  if (record.overflowed()) {
+    lost_too_long_.fetch_add(1, std::memory_order_relaxed);  // announced with the next batch
+    return false;
+  }
+  const std::string_view line = record.line();
+  std::lock_guard lock(batch_mutex_);
+  if (batch_stopped_ ||
+      (batch_len_ + line.size() > options_.batch_bytes && !flush_batch_locked())) {
+    // Stopped, or the disk refuses the full batch: no room for this record.
+    lost_queue_full_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  std::memcpy(batch_.get() + batch_len_, line.data(), line.size());
+  batch_len_ += line.size();
+  ++batch_records_;
+  return true;
+}
+
+bool RecordWriter::flush_batch_locked() {
+  if (batch_len_ > 0) {
+    if (!write_all({batch_.get(), batch_len_}, batch_done_)) return false;
+    written_.fetch_add(batch_records_, std::memory_order_relaxed);
+    batch_len_ = 0;
+    batch_done_ = 0;
+    batch_records_ = 0;
+  }
+  announce_losses();
+  sync_if_due(options_.fsync_interval.count() == 0);
+  return true;
+}
+
+void RecordWriter::flush() {
+  if (!batched()) return;
+  std::lock_guard lock(batch_mutex_);
+  if (!batch_stopped_) flush_batch_locked();
+}
+
+void RecordWriter::stop_batched(Nanos drain_for) {
+  std::lock_guard lock(batch_mutex_);
+  if (batch_stopped_) return;
+  batch_stopped_ = true;
+  // I/O deadlines are real time even when the session clock is virtual.
+  const Nanos deadline = io_clock_.now() + drain_for;
+  while (!flush_batch_locked()) {
+    const Nanos now = io_clock_.now();
+    if (now >= deadline) break;
+    io_clock_.sleep_until(std::min(deadline, now + options_.retry_interval));
+  }
+  if (batch_len_ > 0) {
+    lost_unwritten_.fetch_add(batch_records_);
+    batch_len_ = 0;
+    batch_done_ = 0;
+    batch_records_ = 0;
+  }
+  sync_if_due(true);
+}
+
 bool RecordWriter::write_line(std::string_view line) {
   std::size_t done = 0;
+  return write_all(line, done);
+}
+
+bool RecordWriter::write_all(std::string_view line, std::size_t& done) {
   while (done < line.size()) {
     const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
     if (n < 0) {
@@ -143,12 +212,20 @@ void RecordWriter::run() {
 }
 
 void RecordWriter::stop(Nanos drain_for) {
-  if (!thread_.joinable()) return;
-  // I/O deadlines are real time even when the session clock is virtual.
-  drain_deadline_ns_.store((io_clock_.now() + drain_for).count());
-  stopping_.store(true, std::memory_order_release);
-  doorbell_.ring();
-  thread_.join();
+  if (batched()) {
+    {
+      std::lock_guard lock(batch_mutex_);
+      if (batch_stopped_) return;
+    }
+    stop_batched(drain_for);
+  } else {
+    if (!thread_.joinable()) return;
+    // I/O deadlines are real time even when the session clock is virtual.
+    drain_deadline_ns_.store((io_clock_.now() + drain_for).count());
+    stopping_.store(true, std::memory_order_release);
+    doorbell_.ring();
+    thread_.join();
+  }
   if (lost_unwritten_.load() > 0) {
     logging::get("record")->error("{} records could not be written to {}: {}",
                                   lost_unwritten_.load(), options_.path,

@@ -278,7 +278,11 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
         RecordWriter::Options{(folder / "events.jsonl").string(),
                               static_cast<std::size_t>(cfg.record.queue_capacity),
                               from_seconds(cfg.record.fsync_interval_s),
-                              std::chrono::milliseconds(200), /*wait_when_full=*/mode.record_waits_when_full},
+                              std::chrono::milliseconds(200),
+                              /*wait_when_full=*/mode.record_waits_when_full,
+                              /*batch_bytes=*/mode.record_batches
+                                  ? RecordWriter::kLockstepBatchBytes
+                                  : std::size_t{0}},
         session_clock, origin);
   } catch (const RecordError& e) {
     std::cerr << "eyecontactd: " << e.what() << "\n";
@@ -424,6 +428,7 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
     exit_code = kExitSoftware;
   }
   notifier.stopping();
+  records->flush();  // batched (lockstep): the loop's records on disk before the shutdown's steps
   const Nanos end = session_clock.now();
   rig.end_faults();  // simulated devices come back before the shutdown
 

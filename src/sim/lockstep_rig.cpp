@@ -40,6 +40,7 @@ RunMode LockstepRig::mode() {
   m.session_clock = &clock;
   m.lockstep = true;
   m.record_waits_when_full = true;
+  m.record_batches = true;
   m.wall_time_in_record = false;
   m.realtime_requests = false;
   m.eyes = false;

@@ -8,10 +8,19 @@
 // loses a record silently: a full queue, an oversized record or a failing disk is counted in
 // stats(), logged, and announced in the file itself by a `record_loss` record as soon as the
 // writer can write again; a failing write is retried (the record is kept) until stop().
+//
+// Batched (Options::batch_bytes > 0; the fast lockstep simulation only): no thread and no queue.
+// submit() copies the finished line into one buffer, under a mutex, and writes the buffer with
+// one write() when the next line would not fit, at flush() and at stop(); the buffer holds whole
+// lines only, so the file still grows by whole records, in order. A crash (SIGKILL, SIGSEGV)
+// loses what was not yet flushed: at most one batch. A failing disk keeps the batch and retries
+// it at the next submit() that needs room (a record that finds no room is counted lost, as a
+// full queue's would be) and at stop() for up to its drain time.
 
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -40,7 +49,13 @@ class RecordWriter final : public RecordSink {
     // record — there is no real-time promise to keep, and the record must be complete and
     // reproducible. Off (never block) for the real-time daemon.
     bool wait_when_full = false;
+    // 0: the threaded writer above, one write() per record (real time). > 0: batched writing
+    // of this many bytes at most (at least 2 records' worth; no thread, no queue): a fast
+    // lockstep session, whose records are written by the thread that makes them.
+    std::size_t batch_bytes = 0;
   };
+  // The batch of a fast lockstep session: ≈ 360 records, ≈ 12 s of a simulated session.
+  static constexpr std::size_t kLockstepBatchBytes = 64 * 1024;
   struct Stats {
     std::uint64_t submitted = 0;
     std::uint64_t written = 0;
@@ -61,10 +76,16 @@ class RecordWriter final : public RecordSink {
 
   void start();
   // Any thread; lock-free, never blocks (unless wait_when_full), never allocates. False when the
-  // record was lost (counted). The record is copied.
+  // record was lost (counted). The record is copied. Batched: takes the batch's mutex and
+  // writes the batch when the record does not fit (never allocates either).
   bool submit(Record& record) override;
-  // Writes what is queued (up to `drain_for` of retrying a failing disk), syncs and closes.
+  // Batched: writes the batch now (one attempt; a failure keeps it). Threaded: nothing to do,
+  // each record is written as it comes.
+  void flush();
+  // Writes what is queued or batched (up to `drain_for` of retrying a failing disk), syncs and
+  // closes.
   void stop(Nanos drain_for = std::chrono::milliseconds(500));
+  bool batched() const { return options_.batch_bytes > 0; }
 
   Stats stats() const;
   const std::string& path() const { return options_.path; }
@@ -75,8 +96,13 @@ class RecordWriter final : public RecordSink {
   };
   void run();
   bool write_line(std::string_view line);  // true when written completely
+  // Writes data[done..] (done advances with each partial write); true when all is written.
+  bool write_all(std::string_view data, std::size_t& done);
   void announce_losses();
   void sync_if_due(bool force);
+  bool submit_batched(Record& record);
+  bool flush_batch_locked();  // batch_mutex_ held; true when the batch is empty afterwards
+  void stop_batched(Nanos drain_for);
 
   Options options_;
   const Clock& clock_;
@@ -100,6 +126,14 @@ class RecordWriter final : public RecordSink {
   Nanos last_sync_{0};
   bool dirty_ = false;
   std::atomic<bool> error_reported_{false};
+
+  // Batched writing (batch_bytes > 0).
+  std::mutex batch_mutex_;
+  std::unique_ptr<char[]> batch_;
+  std::size_t batch_len_ = 0;      // bytes in batch_
+  std::size_t batch_done_ = 0;     // of which already written (a short write)
+  std::uint64_t batch_records_ = 0;  // whole records in batch_
+  bool batch_stopped_ = false;
 };
 
 }  // namespace eyecontact

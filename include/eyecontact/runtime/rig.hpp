@@ -33,6 +33,11 @@ struct RunMode {
   // each stage has its thread and the loop ticks in real time.
   bool lockstep = false;
   bool record_waits_when_full = false;  // the record writer never drops (lockstep: time waits)
+  // Records written in batches by the thread that makes them (RecordWriter::Options::
+  // batch_bytes), not one write() each by the writer's thread: lockstep, where nothing waits for
+  // the disk in real time. A crash loses at most the unflushed batch; real time keeps each
+  // record on disk as it is made.
+  bool record_batches = false;
   bool wall_time_in_record = true;      // false: byte-identical reruns of a seed
   bool realtime_requests = true;        // ask for SCHED_FIFO and locked memory (config permitting)
   bool eyes = true;                     // the eye display renders on its thread

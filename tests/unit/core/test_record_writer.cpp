@@ -2,7 +2,11 @@
 #include <nlohmann/json.hpp>
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
+#include <optional>
 
 #include <filesystem>
 #include <fstream>
@@ -17,6 +21,23 @@ namespace eyecontact {
 namespace {
 
 using namespace std::chrono_literals;
+
+// The write-like system calls this process has made so far (/proc/self/io `syscw`), or nullopt
+// where the kernel does not say.
+std::optional<std::uint64_t> write_syscalls() {
+  std::ifstream in("/proc/self/io");
+  std::string key;
+  std::uint64_t value = 0;
+  while (in >> key >> value)
+    if (key == "syscw:") return value;
+  return std::nullopt;
+}
+
+// The file's bytes; each line must be a whole record (no torn line at the end).
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 std::vector<nlohmann::json> read_lines(const std::string& path) {
   std::ifstream in(path);
@@ -188,6 +209,185 @@ TEST(RecordWriter, FileIsReadableWhileWritingUpToTheLastRecord) {
     std::this_thread::sleep_for(5ms);
   EXPECT_EQ(read_lines(path).size(), 10u);
   w.stop();
+}
+
+// ----- batched writing (the fast lockstep simulation) ---------------------------------------
+
+TEST(RecordWriter, BatchedWritesWholeRecordsInOrderWithOneWritePerBatch) {
+  test_support::TempDir dir;
+  const std::string path = dir.path() + "/events.jsonl";
+  VirtualClock clock;
+  constexpr std::size_t kBatch = 8192;
+  constexpr int kRecords = 3000;
+  RecordWriter w({path, 4096, 1s, 200ms, true, kBatch}, clock, Nanos{0});
+  ASSERT_TRUE(w.batched());
+  w.start();
+  const std::optional<std::uint64_t> before = write_syscalls();
+  std::size_t bytes = 0, last_size = 0;
+  int growths = 0;
+  for (int i = 0; i < kRecords; ++i) {
+    Record r(0.001 * i, "test");
+    r.field("i", i).field("pad", "some text to make the line longer");
+    bytes += r.line().size();
+    ASSERT_TRUE(w.submit(r));
+    const std::size_t size = static_cast<std::size_t>(std::filesystem::file_size(path));
+    if (size != last_size) {
+      ++growths;
+      // The file grows by whole records only, and never lags more than one batch behind.
+      const std::string text = read_file(path);
+      ASSERT_EQ(text.back(), '\n') << "a torn record after " << i << " submits";
+      last_size = size;
+    }
+    ASSERT_LE(bytes - size, kBatch) << "more than one batch unwritten";
+  }
+  const std::optional<std::uint64_t> after = write_syscalls();
+  const std::size_t batches = bytes / kBatch + 1;
+  EXPECT_GE(growths, static_cast<int>(bytes / kBatch) - 1) << "the batches were not flushed when full";
+  EXPECT_LE(static_cast<std::size_t>(growths), batches);
+  if (before && after) {
+    // One write() per batch: ≈ 40 for 3000 records, where the threaded writer makes 3000 (plus
+    // a doorbell write each).
+    EXPECT_LE(*after - *before, batches) << "write syscalls for " << kRecords << " records";
+  }
+  EXPECT_LT(w.stats().written, static_cast<std::uint64_t>(kRecords)) << "the last batch waits";
+  w.stop();
+  const auto lines = read_lines(path);
+  ASSERT_EQ(lines.size(), static_cast<std::size_t>(kRecords));
+  for (int i = 0; i < kRecords; ++i) ASSERT_EQ(lines[static_cast<std::size_t>(i)]["i"].get<int>(), i);
+  EXPECT_EQ(w.stats().written, static_cast<std::uint64_t>(kRecords));
+  EXPECT_EQ(w.stats().lost(), 0u);
+}
+
+TEST(RecordWriter, ThreadedWriterWritesEachRecordAtOnce) {
+  // The real-time writer's promise, beside the batched one: every record is in the file soon
+  // after submit(), one write() each.
+  test_support::TempDir dir;
+  const std::string path = dir.path() + "/events.jsonl";
+  VirtualClock clock;
+  RecordWriter w({path, 4096, 1s}, clock, Nanos{0});
+  ASSERT_FALSE(w.batched());
+  w.start();
+  const std::optional<std::uint64_t> before = write_syscalls();
+  for (int i = 0; i < 100; ++i) {
+    Record r(0.001 * i, "test");
+    r.field("i", i);
+    ASSERT_TRUE(w.submit(r));
+  }
+  const auto give_up = std::chrono::steady_clock::now() + 10s;
+  while (w.stats().written < 100 && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(1ms);
+  ASSERT_EQ(read_lines(path).size(), 100u);
+  const std::optional<std::uint64_t> after = write_syscalls();
+  if (before && after) {
+    EXPECT_GE(*after - *before, 100u);
+  }
+  w.stop();
+}
+
+TEST(RecordWriter, BatchedFlushWritesWhatIsBatched) {
+  test_support::TempDir dir;
+  const std::string path = dir.path() + "/events.jsonl";
+  VirtualClock clock;
+  RecordWriter w({path, 64, 1s, 200ms, true, RecordWriter::kLockstepBatchBytes}, clock, Nanos{0});
+  for (int i = 0; i < 10; ++i) {
+    Record r(i, "n");
+    r.field("i", i);
+    ASSERT_TRUE(w.submit(r));
+  }
+  EXPECT_EQ(read_lines(path).size(), 0u) << "10 small records fill no batch";
+  w.flush();
+  const auto lines = read_lines(path);
+  ASSERT_EQ(lines.size(), 10u);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(lines[static_cast<std::size_t>(i)]["i"].get<int>(), i);
+  EXPECT_EQ(w.stats().written, 10u);
+  w.stop();
+  Record late(11, "late");
+  EXPECT_FALSE(w.submit(late)) << "a stopped writer takes no record";
+  EXPECT_EQ(read_lines(path).size(), 10u);
+}
+
+TEST(RecordWriter, BatchedCrashLosesAtMostTheUnflushedBatch) {
+  // A forked writer killed mid-session (SIGKILL: no destructor, no flush): the file holds a
+  // prefix of its records, each whole, in order, short of at most one batch.
+  test_support::TempDir dir;
+  const std::string path = dir.path() + "/events.jsonl";
+  constexpr std::size_t kBatch = 8192;
+  constexpr int kRecords = 1000;
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    VirtualClock clock;
+    RecordWriter w({path, 64, 1s, 200ms, true, kBatch}, clock, Nanos{0});
+    for (int i = 0; i < kRecords; ++i) {
+      Record r(0.001 * i, "test");
+      r.field("i", i).field("pad", "some text to make the line longer");
+      w.submit(r);
+    }
+    ::raise(SIGKILL);
+    ::_exit(1);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  const std::string text = read_file(path);
+  ASSERT_FALSE(text.empty()) << "1000 records fill several batches";
+  EXPECT_EQ(text.back(), '\n') << "a torn record";
+  const auto lines = read_lines(path);
+  ASSERT_LT(lines.size(), static_cast<std::size_t>(kRecords)) << "the last batch was not lost";
+  for (std::size_t i = 0; i < lines.size(); ++i) ASSERT_EQ(lines[i]["i"].get<std::size_t>(), i);
+  // What is missing is less than one batch: the records after the file's last are that batch.
+  std::size_t missing_bytes = 0;
+  for (int i = static_cast<int>(lines.size()); i < kRecords; ++i) {
+    Record r(0.001 * i, "test");
+    r.field("i", i).field("pad", "some text to make the line longer");
+    missing_bytes += r.line().size();
+  }
+  EXPECT_LE(missing_bytes, kBatch);
+}
+
+TEST(RecordWriter, BatchedFullDiskIsCountedAndSurvived) {
+  if (access("/dev/full", W_OK) != 0) GTEST_SKIP() << "/dev/full not available";
+  VirtualClock clock;
+  RecordWriter w({"/dev/full", 64, 0ms, 10ms, true, 4096}, clock, Nanos{0});
+  int accepted = 0, refused = 0;
+  for (int i = 0; i < 200; ++i) {
+    Record r(0.0, "x");
+    r.field("i", i).field("pad", "some text to make the line longer");
+    (w.submit(r) ? accepted : refused)++;
+  }
+  EXPECT_GT(accepted, 0);
+  EXPECT_GT(refused, 0) << "the batch never filled: the test is void";
+  w.stop(50ms);
+  const auto s = w.stats();
+  EXPECT_EQ(s.written, 0u);
+  EXPECT_GT(s.write_errors, 1u) << "the stop retried the batch";
+  EXPECT_EQ(s.last_errno, ENOSPC);
+  EXPECT_EQ(s.lost_queue_full, static_cast<std::uint64_t>(refused));
+  EXPECT_EQ(s.lost_unwritten, static_cast<std::uint64_t>(accepted));
+  EXPECT_EQ(s.lost(), 200u);
+}
+
+TEST(RecordWriter, BatchedOversizedRecordIsAnnouncedInTheFile) {
+  test_support::TempDir dir;
+  const std::string path = dir.path() + "/events.jsonl";
+  VirtualClock clock(5s);
+  RecordWriter w({path, 64, 0ms, 200ms, true, 4096}, clock, Nanos{0});
+  Record ok(0.25, "ok");
+  EXPECT_TRUE(w.submit(ok));
+  Record big(0.0, "big");
+  for (int i = 0; i < 50; ++i) big.field("k", std::string(100, 'a'));
+  EXPECT_FALSE(w.submit(big));
+  Record ok2(0.5, "ok");
+  EXPECT_TRUE(w.submit(ok2));
+  w.stop();
+  const auto lines = read_lines(path);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0]["type"], "ok");
+  EXPECT_EQ(lines[1]["type"], "ok");
+  EXPECT_EQ(lines[2]["type"], "record_loss");
+  EXPECT_EQ(lines[2]["too_long"], 1);
+  EXPECT_EQ(w.stats().lost_too_long, 1u);
 }
 
 }  // namespace
