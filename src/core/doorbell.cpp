@@ -20,6 +20,7 @@ Doorbell::~Doorbell() {
 }
 
 void Doorbell::ring() noexcept {
+  if (silent_.load(std::memory_order_relaxed)) return;
   const std::uint64_t one = 1;
   // EAGAIN only when the counter is near 2^64: it is rung already, nothing to do.
   [[maybe_unused]] const ssize_t n = write(fd_, &one, sizeof one);

@@ -18,6 +18,13 @@ Channels::Channels(const QueueConfig& q)
       heads_to_srm(static_cast<std::size_t>(q.heads)),
       ptu_commands(static_cast<std::size_t>(q.ptu_commands)) {}
 
+void Channels::silence_bells(bool on) {
+  particle_filter_bell.silence(on);
+  srm_bell.silence(on);
+  ptu_bell.silence(on);
+  idle_bell.silence(on);
+}
+
 namespace {
 
 // Time a threaded source waits for its device inside one step; short, so that stop is prompt.
@@ -323,6 +330,8 @@ std::array<Stage*, Pipeline::kStages> Pipeline::stages() {
 
 void Pipeline::start_threads() {
   if (threaded_) return;
+  channels_.silence_bells(false);
+  silenced_ = false;
   source_wait_ = kSourceWait;
   for (std::size_t i = 0; i < kStages; ++i) {
     workers_[i] = std::make_unique<Worker>(*stages_[i], clock_);
@@ -341,6 +350,10 @@ void Pipeline::stop_threads() {
 }
 
 void Pipeline::step_all(Nanos now) {
+  if (!silenced_) {
+    channels_.silence_bells(true);
+    silenced_ = true;
+  }
   for (auto& s : stages_) s->step(now);
 }
 

@@ -56,6 +56,8 @@ struct Channels {
   Doorbell srm_bell;              // rung when bodies or heads are queued
   Doorbell ptu_bell;              // rung when a PTU command is queued
   Doorbell idle_bell;             // for stages without input queues (sources); rung on stop
+  // Lockstep: no stage thread sleeps on the bells, so ringing them is no system call.
+  void silence_bells(bool on);
 };
 
 class Stage {
@@ -116,7 +118,8 @@ class Pipeline {
   void start_threads();  // threaded mode
   void stop_threads();   // rings every bell, joins; idempotent
   bool threaded() const { return threaded_; }
-  // Lockstep mode: every stage once, in data-flow order, on the calling thread.
+  // Lockstep mode: every stage once, in data-flow order, on the calling thread. Nobody sleeps
+  // on a bell then: the bells are silenced (no eventfd write per ring) until start_threads().
   void step_all(Nanos now);
   // The session's last command: the head goes home. Threaded, the PTU thread is woken and given
   // up to 200 ms (on `steady`) to send it; in lockstep one more step at `now` sends it.
@@ -133,6 +136,7 @@ class Pipeline {
   std::array<std::unique_ptr<Stage>, kStages> stages_;
   std::array<std::unique_ptr<Worker>, kStages> workers_;
   bool threaded_ = false;
+  bool silenced_ = false;  // lockstep: the bells silenced (step_all)
   // How long a source stage waits for its device: 50 ms threaded, 0 (poll) in lockstep.
   std::chrono::milliseconds source_wait_{0};
 };

@@ -185,5 +185,25 @@ TEST(Pipeline, LockstepMovesAScanThroughEveryStageInOneStep) {
   EXPECT_EQ(sit.alpha_rad, 3);
 }
 
+TEST(Pipeline, LockstepSilencesTheBellsAndThreadsRingThemAgain) {
+  // In lockstep nobody sleeps on a bell: a ring is no eventfd write (the fast simulation rang
+  // ≈ 6000 a session). Once threads run, a ring wakes its worker again.
+  VirtualClock clock;
+  CountingLaser laser(1);
+  Pipeline p(QueueConfig{}, Components{&laser, nullptr, nullptr, nullptr, nullptr}, clock);
+  Channels& ch = p.channels();
+  ch.ptu_bell.ring();
+  EXPECT_TRUE(ch.ptu_bell.wait(0ms)) << "a bell rings before lockstep";
+  p.step_all(clock.now());
+  for (Doorbell* b : {&ch.particle_filter_bell, &ch.srm_bell, &ch.ptu_bell, &ch.idle_bell}) {
+    b->ring();
+    EXPECT_FALSE(b->wait(0ms)) << "a silenced bell rang";
+  }
+  p.start_threads();
+  p.stop_threads();  // rings every bell; a silenced one would leave a worker asleep for 100 ms
+  ch.srm_bell.ring();
+  EXPECT_TRUE(ch.srm_bell.wait(0ms)) << "start_threads() did not unsilence the bells";
+}
+
 }  // namespace
 }  // namespace eyecontact
