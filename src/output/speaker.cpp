@@ -25,6 +25,20 @@ std::mutex g_espeak_mutex;
 std::once_flag g_espeak_once;
 int g_espeak_rate_hz = -1;  // espeak's sample rate after initialisation, or −1 when it failed
 
+// The utterance prepare_speech() synthesised ahead (g_espeak_mutex). espeak-ng's output depends
+// on what it said before (its noise source runs on: the same text never gives the same samples
+// twice), so this is exactly the synthesis the process would make next; the next
+// synthesize_speech() takes it when it asks for the same text, voice and rate, and drops it
+// otherwise. A study's forks each inherit it and so skip their one synthesis.
+struct Prepared {
+  bool valid = false;
+  std::string text, voice;
+  int rate_wpm = 0;
+  std::vector<std::int16_t> samples;
+};
+Prepared g_prepared;
+std::vector<std::string> g_voices_ok;  // voices espeak-ng has accepted in this process
+
 // Synchronous mode: espeak_Synth() calls this on the caller's thread with each rendered chunk.
 int collect_samples(short* wav, int count, espeak_EVENT* events) {
   if (wav && count > 0 && events && events->user_data) {
@@ -51,7 +65,16 @@ std::string select_voice(const std::string& voice, int rate_wpm) {
     return fmt::format("'{}' is not an espeak-ng voice (espeak-ng --voices lists them)", voice);
   espeak_SetParameter(espeakRATE, std::clamp(rate_wpm, espeakRATE_MINIMUM, espeakRATE_MAXIMUM),
                       0);
+  if (std::find(g_voices_ok.begin(), g_voices_ok.end(), voice) == g_voices_ok.end())
+    g_voices_ok.push_back(voice);
   return {};
+}
+
+// Must hold g_espeak_mutex. Whether `voice` exists: asked once per process (espeak-ng reads
+// every voice file to answer).
+std::string check_voice(const std::string& voice, int rate_wpm) {
+  if (std::find(g_voices_ok.begin(), g_voices_ok.end(), voice) != g_voices_ok.end()) return {};
+  return select_voice(voice, rate_wpm);
 }
 
 }  // namespace
@@ -61,13 +84,30 @@ std::string synthesize_speech(std::string_view text, const std::string& voice, i
   samples.clear();
   sample_rate_hz = espeak_rate_hz();
   if (sample_rate_hz <= 0) return "espeak-ng did not initialise (is espeak-ng-data installed?)";
-  const std::string copy(text);  // espeak wants a NUL-terminated string
   std::lock_guard lock(g_espeak_mutex);
+  if (g_prepared.valid) {
+    g_prepared.valid = false;
+    if (g_prepared.text == text && g_prepared.voice == voice && g_prepared.rate_wpm == rate_wpm) {
+      samples.assign(g_prepared.samples.begin(), g_prepared.samples.end());
+      return {};
+    }
+  }
+  const std::string copy(text);  // espeak wants a NUL-terminated string
   if (std::string why = select_voice(voice, rate_wpm); !why.empty()) return why;
   const espeak_ERROR err = espeak_Synth(copy.c_str(), copy.size() + 1, 0, POS_CHARACTER, 0,
                                         espeakCHARS_UTF8, nullptr, &samples);
   if (err != EE_OK) return fmt::format("espeak_Synth failed (error {})", static_cast<int>(err));
   if (samples.empty()) return "espeak-ng produced no audio";
+  return {};
+}
+
+std::string prepare_speech(std::string_view text, const std::string& voice, int rate_wpm) {
+  std::vector<std::int16_t> samples;
+  int rate_hz = 0;
+  std::string why = synthesize_speech(text, voice, rate_wpm, samples, rate_hz);
+  if (!why.empty()) return why;
+  std::lock_guard lock(g_espeak_mutex);
+  g_prepared = Prepared{true, std::string(text), voice, rate_wpm, std::move(samples)};
   return {};
 }
 
@@ -129,7 +169,7 @@ void Speaker::start() {
     throw std::runtime_error("espeak-ng did not initialise (is espeak-ng-data installed?)");
   {
     std::lock_guard lock(g_espeak_mutex);
-    if (std::string why = select_voice(params_.voice, params_.rate_wpm); !why.empty())
+    if (std::string why = check_voice(params_.voice, params_.rate_wpm); !why.empty())
       throw std::runtime_error("output.speech.voice: " + why);
   }
   sample_rate_hz_.store(rate, std::memory_order_relaxed);

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 
 #include <fmt/format.h>
 #include <opencv2/core/utility.hpp>
@@ -243,6 +244,21 @@ std::variant<SessionSetup, int> prepare_session(const DaemonOptions& o) {
   return setup;
 }
 
+void single_threaded_opencv() {
+  // Once per process: the first call starts TBB (it loads its allocator and looks for its
+  // thread server: ≈ 10 ms); a session forked after it (eyecontact study) inherits the setting.
+  static std::once_flag once;
+  std::call_once(once, [] { cv::setNumThreads(1); });
+}
+
+void prepare_forked_sessions(const Config& config) {
+  single_threaded_opencv();
+  // Speech: espeak-ng started, the voice checked and the RT utterance synthesised here, once,
+  // instead of in every session (the samples are the same; a failure is the sessions' to report).
+  (void)output::prepare_speech(config.output.speech.text, config.output.speech.voice,
+                               config.output.speech.rate_wpm);
+}
+
 int refuse_devices(const std::string& why) {
   // The logger is held past shutdown(): its last reference then goes after the log thread has
   // been joined, never while that thread may still be formatting this line.
@@ -264,7 +280,7 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
   // OpenCV's own thread pool stays off: vision runs on the camera-capture and FDM threads only,
   // so no pool of TBB workers competes with the 30 Hz loop for the robot PC's cores, the CPU
   // figures are per thread, and ThreadSanitizer sees every hand-off (it cannot see TBB's).
-  cv::setNumThreads(1);
+  single_threaded_opencv();
 
   // 4. The session clock (the rig's), the PTU brought up (so that session_start can say what it
   // can do), the experiment record.

@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include <fmt/format.h>
-#include <opencv2/core/utility.hpp>
 
 #include "eyecontact/devices/ptu/driver.hpp"
 #include "eyecontact/devices/scip/urg_driver.hpp"
@@ -11,13 +10,14 @@
 #include "eyecontact/vision/camera_sources.hpp"
 #include "eyecontact/vision/forehead_gaze_source.hpp"
 #include "eyecontact/vision/udp_head_source.hpp"
+#include "eyecontact/runtime/daemon.hpp"
 
 namespace eyecontact {
 
 RobotRig::RobotRig(const Config& c, const std::filesystem::path& folder, Clock& clock)
     : clock_(clock) {
   // Vision runs on the camera-capture and FDM threads only: no OpenCV pool (run_session says why).
-  cv::setNumThreads(1);
+  single_threaded_opencv();
   // dlib's 68-point predictor (100 MB, 0.6–0.9 s) loads before the session clock starts; the
   // camera pipeline and the FDM below then find it in memory.
   model_cache_ = vision::preload_models(c);

@@ -10,9 +10,10 @@
 //
 // espeak-ng is initialised once per process (re-initialising espeak-ng 1.51 crashes it) in
 // synchronous mode: it renders into our buffer, we write the WAV ourselves and play the buffer
-// through ALSA. No sound device is normal weather on a development machine: one warning, then
-// WAV files only; nothing crashes. Every utterance reports an UtteranceResult, which the daemon
-// turns into its `action` end record (text, audio = wav_path, duration_s).
+// through ALSA; a study's forks inherit it started, its voice checked and their utterance
+// synthesised (prepare_speech). No sound device is normal weather on a development machine: one
+// warning, then WAV files only; nothing crashes. Every utterance reports an UtteranceResult,
+// which the daemon turns into its `action` end record (text, audio = wav_path, duration_s).
 
 #include <array>
 #include <atomic>
@@ -87,6 +88,16 @@ struct SpeakerStats {
 // from several threads are serialised). Returns an empty string, or why it failed.
 std::string synthesize_speech(std::string_view text, const std::string& voice, int rate_wpm,
                               std::vector<std::int16_t>& samples, int& sample_rate_hz);
+
+// For a process that forks many sessions (`eyecontact study`), before the fork: initialises
+// espeak-ng, checks the voice and synthesises `text` ahead, so that every child finds all three
+// done (espeak-ng's start-up reads its data files and every voice file and tries a sound server;
+// "excuse me" takes ≈ 15 ms). The next synthesize_speech() of this process or a fork, if it asks
+// for the same text, voice and rate, returns these samples: the very ones espeak-ng would render
+// next (its output depends on what it said before, so a later utterance is never replaced by an
+// earlier one's samples). Returns an empty string, or why not (the sessions then fail as they
+// would have).
+std::string prepare_speech(std::string_view text, const std::string& voice, int rate_wpm);
 
 // Plays mono 16-bit samples on an ALSA PCM ("default", "hw:0", …) and waits until they are
 // heard. Returns an empty string, or why not (no device is a value, never a crash).

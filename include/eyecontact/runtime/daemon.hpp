@@ -61,6 +61,15 @@ struct SessionSetup {
 // here (an error, or --check-config: kExitOk after printing the config).
 std::variant<SessionSetup, int> prepare_session(const DaemonOptions& options);
 
+// OpenCV's own thread pool off (cv::setNumThreads(1)), once per process.
+void single_threaded_opencv();
+
+// For a process that forks many fast sessions (`eyecontact study`), before the first fork: what
+// every session would otherwise do first, done once and inherited by the children — OpenCV's
+// thread pool off, espeak-ng started with output.speech's voice and its text synthesised
+// (output/speaker.hpp: prepare_speech). The sessions' records and WAV files are the same.
+void prepare_forked_sessions(const Config& config);
+
 // A rig could not be made (a busy port, a missing model, a pty): logged, printed, kExitCantCreate.
 int refuse_devices(const std::string& why);
 

@@ -197,12 +197,14 @@ int run_study(StudyOptions o) {
               << " holds a study already (study.json); choose another --out\n";
     return eyecontact::kExitCantCreate;
   }
-  // The config is checked once here, so that a bad file is one message, not N×4.
+  // The config is checked once here, so that a bad file is one message, not N×4; what every
+  // session would do first with it (OpenCV's pool off, espeak-ng started and the RT utterance
+  // synthesised) is done here once and inherited by the forks.
   try {
     DaemonOptions probe;
     if (!o.config.empty()) probe.config_path = o.config;
     probe.sim = true;
-    (void)effective_config(probe);
+    prepare_forked_sessions(effective_config(probe));
   } catch (const ConfigError& e) {
     std::cerr << "eyecontact study: invalid configuration:\n" << e.what() << "\n";
     return eyecontact::kExitConfig;

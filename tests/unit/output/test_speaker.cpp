@@ -3,6 +3,9 @@
 // sound device is a reported value, not a crash.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -89,6 +92,55 @@ TEST(Speech, TextAndRateChangeTheDuration) {
   const double long_s = synth_seconds("excuse me, could you please look at me for a moment");
   EXPECT_GT(long_s, short_s + 1.0);
   EXPECT_LT(synth_seconds("excuse me", 300), 0.8 * short_s);
+}
+
+// Synthesises `texts` in turn in a forked child (what this process has synthesised is inherited,
+// so use texts it has not) and returns the samples of the last one.
+std::vector<std::int16_t> synthesised_in_a_child(const std::vector<std::string>& texts,
+                                                 const std::string& file) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<std::int16_t> s;
+    int rate = 0;
+    for (const std::string& t : texts)
+      if (!synthesize_speech(t, "en-us", 150, s, rate).empty()) ::_exit(1);
+    std::ofstream out(file, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(s.data()),
+              static_cast<std::streamsize>(s.size() * sizeof(std::int16_t)));
+    ::_exit(out ? 0 : 1);
+  }
+  int status = 0;
+  if (pid < 0 || ::waitpid(pid, &status, 0) != pid || !WIFEXITED(status) ||
+      WEXITSTATUS(status) != 0)
+    return {};
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::vector<std::int16_t> s(bytes.size() / sizeof(std::int16_t));
+  std::memcpy(s.data(), bytes.data(), s.size() * sizeof(std::int16_t));
+  return s;
+}
+
+TEST(Speech, APreparedUtteranceIsTheSynthesisTheForkWouldHaveMade) {
+  // espeak-ng's output depends on what it said before (the same text twice: other samples), so
+  // a study's parent that synthesises ahead must hand each fork exactly the synthesis the fork
+  // would make first, and nothing later.
+  TempDir dir;
+  const auto fresh = synthesised_in_a_child({"pardon me, over here"}, dir.path() + "/a");
+  ASSERT_FALSE(fresh.empty());
+  ASSERT_EQ(prepare_speech("pardon me, over here", "en-us", 150), "");
+  EXPECT_EQ(synthesised_in_a_child({"pardon me, over here"}, dir.path() + "/b"), fresh)
+      << "the fork's utterance is not the one it would have synthesised";
+  EXPECT_FALSE(synthesised_in_a_child({"something else", "pardon me, over here"},
+                                      dir.path() + "/c").empty());
+  std::vector<std::int16_t> s;
+  int rate = 0;
+  ASSERT_EQ(synthesize_speech("pardon me, over here", "en-us", 150, s, rate), "");
+  EXPECT_EQ(s, fresh);  // the prepared one, once
+  ASSERT_EQ(synthesize_speech("pardon me, over here", "en-us", 150, s, rate), "");
+  EXPECT_NE(s, fresh) << "a second utterance must be synthesised anew, as espeak-ng would";
+  EXPECT_NE(prepare_speech("hello", "no-such-voice", 150).find("no-such-voice"),
+            std::string::npos);
 }
 
 TEST(Speech, UnknownVoiceIsAnError) {
