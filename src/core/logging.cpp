@@ -52,8 +52,8 @@ void init(const Options& options) {
   std::lock_guard lock(g_mutex);
   if (!g_initialised) {
     // 8192 queued messages, one background thread. overrun_oldest: a burst loses old log lines
-    // rather than ever blocking a real-time thread.
-    spdlog::init_thread_pool(8192, 1);
+    // rather than ever blocking a real-time thread. Lockstep: 1024, and a full queue waits.
+    spdlog::init_thread_pool(options.lockstep ? 1024 : 8192, 1);
   }
   spdlog::drop_all();
   std::vector<spdlog::sink_ptr> sinks;
@@ -64,7 +64,8 @@ void init(const Options& options) {
   for (auto name : kLoggers) {
     auto logger = std::make_shared<spdlog::async_logger>(
         std::string(name), sinks.begin(), sinks.end(), spdlog::thread_pool(),
-        spdlog::async_overflow_policy::overrun_oldest);
+        options.lockstep ? spdlog::async_overflow_policy::block
+                         : spdlog::async_overflow_policy::overrun_oldest);
     logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%-5l%$ [%n] %v");
     logger->flush_on(spdlog::level::warn);
     spdlog::register_logger(logger);

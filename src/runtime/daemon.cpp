@@ -218,7 +218,8 @@ std::variant<SessionSetup, int> prepare_session(const DaemonOptions& o) {
 
   // 3. Operator log, config copy.
   logging::init({cfg.logging.level, o.log_levels,
-                 cfg.logging.to_file ? (folder / "operator.log").string() : std::string()});
+                 cfg.logging.to_file ? (folder / "operator.log").string() : std::string(),
+                 /*lockstep=*/o.sim && o.fast});
   auto log = logging::get("core");
   {
     std::ofstream copy(folder / "config.yaml");

@@ -41,6 +41,10 @@ struct Options {
   std::string levels = "info";  // config logging.level
   std::string cli_levels;       // --log-level, applied last
   std::string file;             // operator.log path, empty = stderr only
+  // The fast lockstep simulation: no real-time thread to protect, so a full queue makes the
+  // logging thread wait instead of losing old lines, and the queue is small (it is made, and
+  // its pages touched, in every session a study forks).
+  bool lockstep = false;
 };
 
 // Creates the loggers (idempotent: a second call re-applies levels and sinks).

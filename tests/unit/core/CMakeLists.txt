@@ -4,5 +4,6 @@ eyecontact_test(test_core
   DEPENDS eyecontact::core nlohmann_json::nlohmann_json)
 eyecontact_test(test_core_threaded
   SOURCES test_spsc_queue.cpp test_mpsc_queue.cpp test_latest_box.cpp test_record_writer.cpp
+          test_logging.cpp
   DEPENDS eyecontact::core nlohmann_json::nlohmann_json
   LABELS threaded)
