@@ -19,17 +19,12 @@ namespace {
 constexpr double kMmPerM = 1000.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Smallest positive t with origin + t·dir on the ellipse, or +inf.
-double ray_ellipse(double dir_x, double dir_y, const SceneEllipse& e) {
-  const double c = std::cos(-e.theta_rad), s = std::sin(-e.theta_rad);
-  // The ray origin (the laser) and direction in the ellipse's own frame.
-  const double px = c * (-e.x_m) - s * (-e.y_m), py = s * (-e.x_m) + c * (-e.y_m);
-  const double dx = c * dir_x - s * dir_y, dy = s * dir_x + c * dir_y;
-  const double ia2 = 1.0 / (e.a_m * e.a_m), ib2 = 1.0 / (e.b_m * e.b_m);
-  const double qa = dx * dx * ia2 + dy * dy * ib2;
-  const double qb = 2.0 * (px * dx * ia2 + py * dy * ib2);
-  const double qc = px * px * ia2 + py * py * ib2 - 1.0;
-  const double disc = qb * qb - 4.0 * qa * qc;
+// Smallest positive t with origin + t·dir on the ellipse (given by its frame), or +inf.
+double ray_ellipse(double dir_x, double dir_y, const EllipseFrame& f) {
+  const double dx = f.c * dir_x - f.s * dir_y, dy = f.s * dir_x + f.c * dir_y;
+  const double qa = dx * dx * f.ia2 + dy * dy * f.ib2;
+  const double qb = 2.0 * (f.px * dx * f.ia2 + f.py * dy * f.ib2);
+  const double disc = qb * qb - 4.0 * qa * f.qc;
   if (disc < 0.0 || qa <= 0.0) return kInf;
   const double r = std::sqrt(disc);
   const double t0 = (-qb - r) / (2.0 * qa), t1 = (-qb + r) / (2.0 * qa);
@@ -110,15 +105,40 @@ RoomSceneConfig load_scene_file(const std::string& path) {
   return c;
 }
 
+EllipseFrame EllipseFrame::of(const SceneEllipse& e) {
+  EllipseFrame f;
+  f.c = std::cos(-e.theta_rad);
+  f.s = std::sin(-e.theta_rad);
+  // The ray origin (the laser) in the ellipse's own frame.
+  f.px = f.c * (-e.x_m) - f.s * (-e.y_m);
+  f.py = f.s * (-e.x_m) + f.c * (-e.y_m);
+  f.ia2 = 1.0 / (e.a_m * e.a_m);
+  f.ib2 = 1.0 / (e.b_m * e.b_m);
+  f.qc = f.px * f.px * f.ia2 + f.py * f.py * f.ib2 - 1.0;
+  return f;
+}
+
 RoomScene::RoomScene(RoomSceneConfig config)
-    : config_(std::move(config)), noise_rng_(config_.noise_seed) {}
+    : config_(std::move(config)), noise_rng_(config_.noise_seed) {
+  for (int step = 0; step < kUrg04lxStepCount; ++step) {
+    const double a = urg04lx_step_to_rad(step);
+    step_dirs_[static_cast<std::size_t>(step)] = {std::cos(a), std::sin(a)};
+  }
+  frames_.reserve(config_.ellipses.size());
+  for (const SceneEllipse& e : config_.ellipses) frames_.push_back(EllipseFrame::of(e));
+}
 
 void RoomScene::set_ellipses(std::span<const SceneEllipse> ellipses) {
   config_.ellipses.assign(ellipses.begin(), ellipses.end());
+  frames_.resize(ellipses.size());
+  for (std::size_t i = 0; i < ellipses.size(); ++i) frames_[i] = EllipseFrame::of(ellipses[i]);
 }
 
 double RoomScene::range_m(double angle_rad) const {
-  const double dx = std::cos(angle_rad), dy = std::sin(angle_rad);
+  return ray_m(std::cos(angle_rad), std::sin(angle_rad));
+}
+
+double RoomScene::ray_m(double dx, double dy) const {
   const double x_min = -config_.laser_to_back_wall_m;
   const double x_max = config_.depth_m - config_.laser_to_back_wall_m;
   const double y_half = config_.width_m / 2.0;
@@ -127,7 +147,7 @@ double RoomScene::range_m(double angle_rad) const {
   if (dx < 0.0) best = std::min(best, x_min / dx);
   if (dy > 0.0) best = std::min(best, y_half / dy);
   if (dy < 0.0) best = std::min(best, -y_half / dy);
-  for (const SceneEllipse& e : config_.ellipses) best = std::min(best, ray_ellipse(dx, dy, e));
+  for (const EllipseFrame& f : frames_) best = std::min(best, ray_ellipse(dx, dy, f));
   return best;
 }
 
@@ -144,7 +164,11 @@ std::uint16_t RoomScene::step_range_mm(int step) const {
 
 void RoomScene::fill(std::span<std::uint16_t> ranges_by_step, Nanos /*scan_start*/) {
   for (std::size_t s = 0; s < ranges_by_step.size(); ++s) {
-    double r_m = range_m(urg04lx_step_to_rad(static_cast<int>(s)));
+    // Each step's direction from the table (the same cos and sin as range_m's), each ellipse's
+    // frame from set_ellipses(): per ray only the intersections.
+    double r_m = s < step_dirs_.size()
+                     ? ray_m(step_dirs_[s].first, step_dirs_[s].second)
+                     : range_m(urg04lx_step_to_rad(static_cast<int>(s)));
     if (config_.range_noise_scale > 0.0 && std::isfinite(r_m)) {
       const double accuracy_m = r_m < 1.0 ? 0.010 : 0.010 * r_m;  // URG-04LX datasheet
       r_m += config_.range_noise_scale * accuracy_m * gauss_(noise_rng_);

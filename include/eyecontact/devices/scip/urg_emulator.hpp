@@ -11,6 +11,7 @@
 // (person bodies), ray-cast per step with angle(step) = (step − 384)·2π/1024, CCW from the
 // laser's x axis (A8).
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -20,9 +21,11 @@
 #include <span>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "eyecontact/core/clock.hpp"
+#include "eyecontact/devices/scip/urg04lx.hpp"
 #include "eyecontact/devices/scip/urg_model.hpp"
 #include "eyecontact/devices/serial/pty.hpp"
 
@@ -52,6 +55,16 @@ std::optional<SceneEllipse> parse_ellipse(std::string_view text, std::string* er
 // theta_deg, a_m, b_m}, ...]. Throws std::runtime_error with file and key on bad input.
 RoomSceneConfig load_scene_file(const std::string& path);
 
+// An ellipse as a ray meets it: the rotation into its own frame, the laser's position there and
+// its inverse squared semi-axes (made once per ellipse, not once per ray).
+struct EllipseFrame {
+  double c = 1.0, s = 0.0;    // cos and sin of −θ
+  double px = 0.0, py = 0.0;  // the laser in the ellipse's frame
+  double ia2 = 1.0, ib2 = 1.0;
+  double qc = 0.0;            // px²/a² + py²/b² − 1
+  static EllipseFrame of(const SceneEllipse& e);
+};
+
 class RoomScene final : public RangeSource {
  public:
   explicit RoomScene(RoomSceneConfig config);
@@ -68,8 +81,11 @@ class RoomScene final : public RangeSource {
 
  private:
   std::uint16_t to_report_mm(double r_m) const;
+  double ray_m(double dir_x, double dir_y) const;  // range_m along a unit direction
 
   RoomSceneConfig config_;
+  std::vector<EllipseFrame> frames_;  // config_.ellipses as rays meet them
+  std::array<std::pair<double, double>, kUrg04lxStepCount> step_dirs_{};  // cos, sin per step
   std::mt19937_64 noise_rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
 };
