@@ -76,7 +76,9 @@ void init(const Options& options) {
     spdlog::cfg::helpers::load_levels(env);
   }
   if (!options.cli_levels.empty()) spdlog::cfg::helpers::load_levels(options.cli_levels);
-  spdlog::flush_every(std::chrono::seconds(1));
+  // Real time: a thread flushes every second (warnings flush at once). A lockstep session lasts
+  // well under a second of wall time: it flushes at shutdown, and needs no thread for it.
+  if (!options.lockstep) spdlog::flush_every(std::chrono::seconds(1));
   g_initialised = true;
 }
 

@@ -43,7 +43,8 @@ struct Options {
   std::string file;             // operator.log path, empty = stderr only
   // The fast lockstep simulation: no real-time thread to protect, so a full queue makes the
   // logging thread wait instead of losing old lines, and the queue is small (it is made, and
-  // its pages touched, in every session a study forks).
+  // its pages touched, in every session a study forks); no once-a-second flushing thread (the
+  // session lasts well under a second; warnings flush at once, the rest at shutdown).
   bool lockstep = false;
 };
 
