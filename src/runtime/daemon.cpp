@@ -39,7 +39,11 @@ using namespace std::chrono_literals;
 Config effective_config(const DaemonOptions& o, std::string* source_name) {
   Config c;
   std::string source;
-  if (o.config_path) {
+  if (o.parsed_config) {
+    c = *o.parsed_config;
+    source = o.config_path ? *o.config_path
+                           : std::string(o.sim ? embedded::kSimName : embedded::kRobotName);
+  } else if (o.config_path) {
     source = *o.config_path;
     c = load_config_file(source);
   } else if (o.sim) {

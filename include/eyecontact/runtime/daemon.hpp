@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <variant>
 #include <vector>
@@ -21,6 +22,9 @@ namespace eyecontact {
 
 struct DaemonOptions {
   std::optional<std::string> config_path;  // none: the embedded default (sim or robot)
+  // That config already read and parsed, by a caller that starts many sessions from it
+  // (eyecontact study, before its forks): used instead of parsing it again. Null: parse it.
+  std::shared_ptr<const Config> parsed_config;
   bool sim = false;
   bool fast = false;
   bool check_config = false;

@@ -22,7 +22,9 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -101,7 +103,8 @@ volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void study_on_interrupt(int) { g_interrupted = 1; }
 
 // The child: one fast session, its own output silenced (everything is in its folder).
-[[noreturn]] void run_child(const StudyOptions& o, const Session& s) {
+[[noreturn]] void run_child(const StudyOptions& o, const Session& s,
+                            const std::shared_ptr<const eyecontact::Config>& config) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (std::FILE* null = std::fopen("/dev/null", "w")) {
@@ -111,6 +114,7 @@ extern "C" void study_on_interrupt(int) { g_interrupted = 1; }
   }
   eyecontact::DaemonOptions d;
   if (!o.config.empty()) d.config_path = o.config;
+  d.parsed_config = config;  // parsed once by the parent
   d.sim = true;
   d.fast = true;
   d.condition = s.method;
@@ -132,16 +136,42 @@ extern "C" void study_on_interrupt(int) { g_interrupted = 1; }
   ::_exit(code);
 }
 
-std::string episode_outcome(const fs::path& events) {
-  std::ifstream in(events);
-  std::string line, outcome = "none";
-  while (std::getline(in, line)) {
-    if (line.find("\"type\":\"episode\"") == std::string::npos) continue;
+// The outcome of the last episode record in `lines` (whole lines), or nullopt when none has one.
+std::optional<std::string> last_outcome(std::string_view lines) {
+  std::optional<std::string> outcome;
+  while (!lines.empty()) {
+    const std::size_t end = lines.find('\n');
+    const std::string_view line = lines.substr(0, end);
+    lines.remove_prefix(end == std::string_view::npos ? lines.size() : end + 1);
+    if (line.find("\"type\":\"episode\"") == std::string_view::npos) continue;
     const auto j = nlohmann::json::parse(line, nullptr, false);
     if (!j.is_discarded() && j.contains("outcome") && j["outcome"].is_string())
       outcome = j["outcome"].get<std::string>();
   }
   return outcome;
+}
+
+// The session's outcome: its last episode record's. The episode closes a session's record, so
+// the file's last 64 KiB are read first (the whole ≈ 650 KB only when they hold none).
+std::string episode_outcome(const fs::path& events) {
+  std::ifstream in(events, std::ios::binary | std::ios::ate);
+  if (!in) return "none";
+  const std::streamoff size = in.tellg();
+  constexpr std::streamoff kTail = 64 * 1024;
+  for (const std::streamoff from : {std::max<std::streamoff>(0, size - kTail), std::streamoff{0}}) {
+    std::string text(static_cast<std::size_t>(size - from), '\0');
+    in.clear();
+    in.seekg(from);
+    if (!in.read(text.data(), static_cast<std::streamsize>(text.size()))) return "none";
+    std::string_view whole(text);
+    if (from > 0) {  // from the first line that starts inside the tail
+      const std::size_t nl = whole.find('\n');
+      whole.remove_prefix(nl == std::string_view::npos ? whole.size() : nl + 1);
+    }
+    if (auto outcome = last_outcome(whole)) return *outcome;
+    if (from == 0) break;
+  }
+  return "none";
 }
 
 void progress(std::size_t done, std::size_t total, double elapsed_s, bool tty) {
@@ -197,14 +227,17 @@ int run_study(StudyOptions o) {
               << " holds a study already (study.json); choose another --out\n";
     return eyecontact::kExitCantCreate;
   }
-  // The config is checked once here, so that a bad file is one message, not N×4; what every
-  // session would do first with it (OpenCV's pool off, espeak-ng started and the RT utterance
-  // synthesised) is done here once and inherited by the forks.
+  // The config is read and checked once here, so that a bad file is one message, not N×4, and
+  // each session starts from the parsed copy; what every session would do first with it
+  // (OpenCV's pool off, espeak-ng started and the RT utterance synthesised) is done here once
+  // and inherited by the forks.
+  std::shared_ptr<const Config> config;
   try {
     DaemonOptions probe;
     if (!o.config.empty()) probe.config_path = o.config;
     probe.sim = true;
-    prepare_forked_sessions(effective_config(probe));
+    config = std::make_shared<const Config>(effective_config(probe));
+    prepare_forked_sessions(*config);
   } catch (const ConfigError& e) {
     std::cerr << "eyecontact study: invalid configuration:\n" << e.what() << "\n";
     return eyecontact::kExitConfig;
@@ -237,7 +270,7 @@ int run_study(StudyOptions o) {
         g_interrupted = 1;
         break;
       }
-      if (pid == 0) run_child(o, sessions[next]);
+      if (pid == 0) run_child(o, sessions[next], config);
       running[pid] = next++;
     }
     if (running.empty()) break;
