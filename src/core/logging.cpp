@@ -52,8 +52,8 @@ void init(const Options& options) {
   std::lock_guard lock(g_mutex);
   if (!g_initialised) {
     // 8192 queued messages, one background thread. overrun_oldest: a burst loses old log lines
-    // rather than ever blocking a real-time thread.
-    spdlog::init_thread_pool(8192, 1);
+    // rather than ever blocking a real-time thread. Lockstep: 1024, and a full queue waits.
+    spdlog::init_thread_pool(options.lockstep ? 1024 : 8192, 1);
   }
   spdlog::drop_all();
   std::vector<spdlog::sink_ptr> sinks;
@@ -64,7 +64,8 @@ void init(const Options& options) {
   for (auto name : kLoggers) {
     auto logger = std::make_shared<spdlog::async_logger>(
         std::string(name), sinks.begin(), sinks.end(), spdlog::thread_pool(),
-        spdlog::async_overflow_policy::overrun_oldest);
+        options.lockstep ? spdlog::async_overflow_policy::block
+                         : spdlog::async_overflow_policy::overrun_oldest);
     logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%-5l%$ [%n] %v");
     logger->flush_on(spdlog::level::warn);
     spdlog::register_logger(logger);
@@ -75,7 +76,9 @@ void init(const Options& options) {
     spdlog::cfg::helpers::load_levels(env);
   }
   if (!options.cli_levels.empty()) spdlog::cfg::helpers::load_levels(options.cli_levels);
-  spdlog::flush_every(std::chrono::seconds(1));
+  // Real time: a thread flushes every second (warnings flush at once). A lockstep session lasts
+  // well under a second of wall time: it flushes at shutdown, and needs no thread for it.
+  if (!options.lockstep) spdlog::flush_every(std::chrono::seconds(1));
   g_initialised = true;
 }
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 
 #include <fmt/format.h>
 #include <opencv2/core/utility.hpp>
@@ -38,7 +39,11 @@ using namespace std::chrono_literals;
 Config effective_config(const DaemonOptions& o, std::string* source_name) {
   Config c;
   std::string source;
-  if (o.config_path) {
+  if (o.parsed_config) {
+    c = *o.parsed_config;
+    source = o.config_path ? *o.config_path
+                           : std::string(o.sim ? embedded::kSimName : embedded::kRobotName);
+  } else if (o.config_path) {
     source = *o.config_path;
     c = load_config_file(source);
   } else if (o.sim) {
@@ -217,7 +222,8 @@ std::variant<SessionSetup, int> prepare_session(const DaemonOptions& o) {
 
   // 3. Operator log, config copy.
   logging::init({cfg.logging.level, o.log_levels,
-                 cfg.logging.to_file ? (folder / "operator.log").string() : std::string()});
+                 cfg.logging.to_file ? (folder / "operator.log").string() : std::string(),
+                 /*lockstep=*/o.sim && o.fast});
   auto log = logging::get("core");
   {
     std::ofstream copy(folder / "config.yaml");
@@ -243,6 +249,21 @@ std::variant<SessionSetup, int> prepare_session(const DaemonOptions& o) {
   return setup;
 }
 
+void single_threaded_opencv() {
+  // Once per process: the first call starts TBB (it loads its allocator and looks for its
+  // thread server: ≈ 10 ms); a session forked after it (eyecontact study) inherits the setting.
+  static std::once_flag once;
+  std::call_once(once, [] { cv::setNumThreads(1); });
+}
+
+void prepare_forked_sessions(const Config& config) {
+  single_threaded_opencv();
+  // Speech: espeak-ng started, the voice checked and the RT utterance synthesised here, once,
+  // instead of in every session (the samples are the same; a failure is the sessions' to report).
+  (void)output::prepare_speech(config.output.speech.text, config.output.speech.voice,
+                               config.output.speech.rate_wpm);
+}
+
 int refuse_devices(const std::string& why) {
   // The logger is held past shutdown(): its last reference then goes after the log thread has
   // been joined, never while that thread may still be formatting this line.
@@ -264,7 +285,7 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
   // OpenCV's own thread pool stays off: vision runs on the camera-capture and FDM threads only,
   // so no pool of TBB workers competes with the 30 Hz loop for the robot PC's cores, the CPU
   // figures are per thread, and ThreadSanitizer sees every hand-off (it cannot see TBB's).
-  cv::setNumThreads(1);
+  single_threaded_opencv();
 
   // 4. The session clock (the rig's), the PTU brought up (so that session_start can say what it
   // can do), the experiment record.
@@ -278,7 +299,11 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
         RecordWriter::Options{(folder / "events.jsonl").string(),
                               static_cast<std::size_t>(cfg.record.queue_capacity),
                               from_seconds(cfg.record.fsync_interval_s),
-                              std::chrono::milliseconds(200), /*wait_when_full=*/mode.record_waits_when_full},
+                              std::chrono::milliseconds(200),
+                              /*wait_when_full=*/mode.record_waits_when_full,
+                              /*batch_bytes=*/mode.record_batches
+                                  ? RecordWriter::kLockstepBatchBytes
+                                  : std::size_t{0}},
         session_clock, origin);
   } catch (const RecordError& e) {
     std::cerr << "eyecontactd: " << e.what() << "\n";
@@ -424,6 +449,7 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
     exit_code = kExitSoftware;
   }
   notifier.stopping();
+  records->flush();  // batched (lockstep): the loop's records on disk before the shutdown's steps
   const Nanos end = session_clock.now();
   rig.end_faults();  // simulated devices come back before the shutdown
 
