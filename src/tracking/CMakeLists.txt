@@ -3,7 +3,6 @@
 eyecontact_module(tracking
   SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/scan_points.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/normal_table.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/beam_model.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/body_filter.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/ellipse_body_tracker.cpp

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "eyecontact/tracking/normal_table.hpp"
+#include "eyecontact/core/random.hpp"
 
 namespace eyecontact {
 
@@ -180,7 +180,7 @@ BodyParticleFilter::BodyParticleFilter(const BodyTrackerParams& p)
 }
 
 void BodyParticleFilter::init(double x_m, double y_m, const Eigen::Vector2d& laser_xy,
-                              TrackerRandom& rng) {
+                              Xoshiro256& rng) {
   const double to_laser = std::atan2(laser_xy.y() - y_m, laser_xy.x() - x_m);
   const NormalTable& normal = NormalTable::get();
   n_ = n_max_;
@@ -207,7 +207,7 @@ void BodyParticleFilter::init(double x_m, double y_m, const Eigen::Vector2d& las
   updates_since_birth_ = 0;
 }
 
-void BodyParticleFilter::predict(double dt_s, TrackerRandom& rng) {
+void BodyParticleFilter::predict(double dt_s, Xoshiro256& rng) {
   // Constant velocity with damping: a seated or slowly walking person keeps moving the way they
   // moved, and stops when nothing says otherwise. Random accelerations cover starts and turns.
   const NormalTable& normal = NormalTable::get();
@@ -240,7 +240,7 @@ void BodyParticleFilter::predict(double dt_s, TrackerRandom& rng) {
 BodyFilterStep BodyParticleFilter::update(double dt_s, const LaserGeometry& laser,
                                           const ScanPoints& scan, const BeamWindow& window,
                                           const Eigen::Vector2d* others, int other_count,
-                                          TrackerRandom& rng) {
+                                          Xoshiro256& rng) {
   // The heading of the motion, from the cloud's velocity before this step.
   const double vx = estimate_.vx_m_s, vy = estimate_.vy_m_s;
   const double speed2 = vx * vx + vy * vy;

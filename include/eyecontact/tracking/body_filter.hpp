@@ -23,7 +23,7 @@
 
 #include "eyecontact/tracking/beam_model.hpp"
 #include "eyecontact/tracking/body_tracker_params.hpp"
-#include "eyecontact/tracking/normal_table.hpp"
+#include "eyecontact/core/random.hpp"
 #include "eyecontact/tracking/scan_points.hpp"
 
 namespace eyecontact {
@@ -99,13 +99,13 @@ class BodyParticleFilter {
 
   // Birth: all particles, around (x, y), θ spread over the half circle that faces the laser
   // (the paper has no rule here; a person who walks up to the robot faces it).
-  void init(double x_m, double y_m, const Eigen::Vector2d& laser_xy, TrackerRandom& rng);
+  void init(double x_m, double y_m, const Eigen::Vector2d& laser_xy, Xoshiro256& rng);
 
   // One scan: predict over dt_s, weight over the window's rays, estimate, resample if ESS is low.
   // `others` are the centres of the other tracks (exclusion: bodies do not overlap).
   BodyFilterStep update(double dt_s, const LaserGeometry& laser, const ScanPoints& scan,
                         const BeamWindow& window, const Eigen::Vector2d* others,
-                        int other_count, TrackerRandom& rng);
+                        int other_count, Xoshiro256& rng);
 
   // A head-yaw hint (room frame): when the cloud faces more than 90° away from it, flip by π.
   // Returns true when it flipped.
@@ -119,7 +119,7 @@ class BodyParticleFilter {
   int kld_required(int bins) const;
 
  private:
-  void predict(double dt_s, TrackerRandom& rng);
+  void predict(double dt_s, Xoshiro256& rng);
   void estimate_and_fold();
   void flip();
   int count_bins();

@@ -2,7 +2,7 @@
 // BTM (paper §4.2): scans → up to two tracked bodies. EllipseBodyTracker owns the
 // scan conversion, each track's beam window, one particle filter per person and the track manager
 // (clustering of unexplained points, birth after N scans, death after M misses, stable ids,
-// target selection). Deterministic: one TrackerRandom seeded from the params, no clock reads
+// target selection). Deterministic: one Xoshiro256 seeded from the params, no clock reads
 // (dt comes from the scan stamps), no threads. All buffers are sized in the constructor.
 
 #include <array>
@@ -81,7 +81,7 @@ class EllipseBodyTracker final : public BodyTracker {
   LaserGeometry laser_;
   ScanPoints points_;
   std::vector<BeamWindow> windows_;  // one per track slot
-  TrackerRandom rng_;
+  Xoshiro256 rng_;
   std::vector<BodyParticleFilter> filters_;
   std::vector<Track> tracks_;
   std::array<Candidate, kMaxCandidates> candidates_{};

@@ -171,7 +171,13 @@ void RoomScene::fill(std::span<std::uint16_t> ranges_by_step, Nanos /*scan_start
                      : range_m(urg04lx_step_to_rad(static_cast<int>(s)));
     if (config_.range_noise_scale > 0.0 && std::isfinite(r_m)) {
       const double accuracy_m = r_m < 1.0 ? 0.010 : 0.010 * r_m;  // URG-04LX datasheet
-      r_m += config_.range_noise_scale * accuracy_m * gauss_(noise_rng_);
+      if (!have_spare_) {
+        NormalTable::get().draw2(noise_rng_, next_, spare_);
+      } else {
+        next_ = spare_;
+      }
+      have_spare_ = !have_spare_;
+      r_m += config_.range_noise_scale * accuracy_m * static_cast<double>(next_);
     }
     ranges_by_step[s] = to_report_mm(r_m);
   }

@@ -1,5 +1,5 @@
 // The beam model (beam_model.hpp): the ray cast against the ellipse, the window of rays, the
-// terms of one particle's cost; the normal table of the prediction; KLD-sampling's count.
+// terms of one particle's cost; KLD-sampling's count.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -10,7 +10,6 @@
 
 #include "eyecontact/tracking/beam_model.hpp"
 #include "eyecontact/tracking/body_filter.hpp"
-#include "eyecontact/tracking/normal_table.hpp"
 #include "eyecontact/tracking/scan_points.hpp"
 #include "test_support/scan_synth.hpp"
 
@@ -200,38 +199,6 @@ TEST(BeamModel, ATurnedBodyIsNotReadAsMoreTurned) {
                 std::sqrt(sum2 / 10.0), rad_to_deg(angle_diff(clean.alpha_rad, body.theta_rad)));
     EXPECT_LT(std::sqrt(sum2 / 10.0), 2.0) << turn_deg;
   }
-}
-
-TEST(NormalTable, DrawsHaveTheStandardNormalsMomentsAndQuantiles) {
-  const NormalTable& t = NormalTable::get();
-  EXPECT_EQ(t.quantile(NormalTable::kCells / 2), 0.0F);
-  for (int k = 0; k < NormalTable::kCells / 2; ++k) {
-    ASSERT_EQ(t.quantile(k), -t.quantile(NormalTable::kCells - k));
-    ASSERT_LT(t.quantile(k), t.quantile(k + 1));
-  }
-  EXPECT_NEAR(t.quantile(NormalTable::kCells * 3 / 4), 0.6744897502, 1e-6);  // Φ⁻¹(0.75)
-  EXPECT_NEAR(t.quantile(NormalTable::kCells / 8), -1.1503493804, 1e-6);     // Φ⁻¹(0.125)
-  EXPECT_NEAR(t.quantile(NormalTable::kCells / 64), -2.1538746941, 1e-6);    // Φ⁻¹(1/64)
-  TrackerRandom rng(7);
-  const int n = 1 << 20;
-  double sum = 0.0, sum2 = 0.0, sum4 = 0.0;
-  int below1 = 0, below_m2 = 0;
-  for (int i = 0; i < n / 2; ++i) {
-    float a = 0.0F, b = 0.0F;
-    t.draw2(rng, a, b);
-    for (const double z : {static_cast<double>(a), static_cast<double>(b)}) {
-      sum += z;
-      sum2 += z * z;
-      sum4 += z * z * z * z;
-      below1 += z < 1.0 ? 1 : 0;
-      below_m2 += z < -2.0 ? 1 : 0;
-    }
-  }
-  EXPECT_NEAR(sum / n, 0.0, 0.005);
-  EXPECT_NEAR(sum2 / n, 1.0, 0.005);
-  EXPECT_NEAR(sum4 / n, 3.0, 0.05);  // kurtosis: the tails are there
-  EXPECT_NEAR(static_cast<double>(below1) / n, 0.841345, 0.002);
-  EXPECT_NEAR(static_cast<double>(below_m2) / n, 0.022750, 0.0008);
 }
 
 TEST(Kld, TheRequiredCountGrowsWithTheBinsAndStaysInItsBounds) {

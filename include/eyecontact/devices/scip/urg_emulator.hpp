@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "eyecontact/core/clock.hpp"
+#include "eyecontact/core/random.hpp"
 #include "eyecontact/devices/scip/urg04lx.hpp"
 #include "eyecontact/devices/scip/urg_model.hpp"
 #include "eyecontact/devices/serial/pty.hpp"
@@ -42,8 +43,9 @@ struct RoomSceneConfig {
   double depth_m = 4.0;   // back wall to front wall (x)
   double laser_to_back_wall_m = 0.3;  // the laser stands this far in front of the back wall
   std::vector<SceneEllipse> ellipses;
-  // Range noise of fill(): Gaussian, σ = range_noise_scale × the datasheet accuracy (±10 mm
-  // up to 1 m, ±1 % of the distance beyond), then quantised to whole mm as the sensor reports.
+  // Range noise of fill(): Gaussian (core/random.hpp: tails cut at 3.7σ), σ = range_noise_scale
+  // × the datasheet accuracy (±10 mm up to 1 m, ±1 % of the distance beyond), then quantised to
+  // whole mm as the sensor reports.
   // 0.5 reads the datasheet's ± as a 2σ bound; 0 gives exact ranges (step_range_mm()).
   double range_noise_scale = 0.0;
   std::uint64_t noise_seed = 1;
@@ -86,8 +88,9 @@ class RoomScene final : public RangeSource {
   RoomSceneConfig config_;
   std::vector<EllipseFrame> frames_;  // config_.ellipses as rays meet them
   std::array<std::pair<double, double>, kUrg04lxStepCount> step_dirs_{};  // cos, sin per step
-  std::mt19937_64 noise_rng_;
-  std::normal_distribution<double> gauss_{0.0, 1.0};
+  Xoshiro256 noise_rng_;  // range noise: two draws of the normal table per engine output
+  float next_ = 0.0F, spare_ = 0.0F;
+  bool have_spare_ = false;
 };
 
 struct UrgEmulatorConfig {

@@ -1,4 +1,4 @@
-#include "eyecontact/tracking/normal_table.hpp"
+#include "eyecontact/core/random.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,13 +1,14 @@
 #pragma once
-// The particle filter's random numbers: its engine, and standard normal draws for the prediction, without a transcendental call per
+// Fast, portable random numbers for the particle filter's prediction and the URG emulator's range
+// noise. An engine (xoshiro256**), and standard normal draws without a transcendental call per
 // draw: one 64-bit engine output gives two draws, each the inverse normal CDF Φ⁻¹(u) read from a
 // table of 4096 cells by linear interpolation (12 bits pick the cell, 20 bits the point inside it).
 // The table is computed once per process (Newton's method on std::erfc, to 1e-12); the tails are
-// cut at |z| = 3.7 (u in the outermost cells is clamped to 1/8192 from the ends), which a process
-// noise does not miss. std::normal_distribution is both slower (a log and a sqrt per pair, plus
-// rejections) and not specified bit for bit, so the same seed gave different tracks on different
-// standard libraries; this gives the same draws everywhere. Tested for its moments and quantiles
-// (tests/unit/tracking/test_beam_model.cpp).
+// cut at |z| = 3.7 (u in the outermost cells is clamped to 1/8192 from the ends), which neither a
+// process noise nor a sensor's range noise misses. std::normal_distribution is both slower (a log
+// and a sqrt per pair, plus rejections) and not specified bit for bit, so the same seed gave
+// different results on different standard libraries; this gives the same draws everywhere.
+// Tested for its moments and quantiles (tests/unit/core/test_random.cpp).
 
 #include <array>
 #include <cstdint>
@@ -17,11 +18,11 @@ namespace eyecontact {
 // xoshiro256** (Blackman & Vigna, "Scrambled linear pseudorandom number generators", 2018), its
 // state seeded by SplitMix64 from one 64-bit seed: a few cycles per output where std::mt19937_64
 // refills a 2.5 KB state, and specified by its recurrence alone, so the same seed gives the same
-// tracks everywhere.
-class TrackerRandom {
+// numbers everywhere.
+class Xoshiro256 {
  public:
   using result_type = std::uint64_t;
-  explicit TrackerRandom(std::uint64_t seed) {
+  explicit Xoshiro256(std::uint64_t seed) {
     for (std::uint64_t& word : s_) {
       seed += 0x9E3779B97F4A7C15ull;
       std::uint64_t z = seed;
@@ -66,7 +67,7 @@ class NormalTable {
     return lo + frac * (q_[cell + 1] - lo);
   }
   // Two independent draws from one engine output.
-  void draw2(TrackerRandom& engine, float& a, float& b) const {
+  void draw2(Xoshiro256& engine, float& a, float& b) const {
     const std::uint64_t w = engine();
     a = from_bits(static_cast<std::uint32_t>(w >> 32));
     b = from_bits(static_cast<std::uint32_t>(w));
