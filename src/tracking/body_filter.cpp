@@ -254,9 +254,6 @@ BodyFilterStep BodyParticleFilter::update(double dt_s, const LaserGeometry& lase
   if (updates_since_birth_ < kBirthFoldUpdates) ++updates_since_birth_;
   BodyFilterStep step;
   step.particles = n_;
-  // KLD-sampling (Fox 2003) counts the bins of the predicted particles: the spread the motion
-  // model leaves before this scan's evidence, which is what the next resampling must cover.
-  const int n_next = std::clamp(kld_required(count_bins()), n_min_, n_max_);
   const double lx = laser.pose().x_m, ly = laser.pose().y_m;
   const double sep = p_.min_separation_m;
   const double sep2 = sep * sep;
@@ -311,6 +308,10 @@ BodyFilterStep BodyParticleFilter::update(double dt_s, const LaserGeometry& lase
     step.occluded = visible < kMinVisiblePoints;
   }
   if (step.ess < p_.resample_ess_fraction * n_) {
+    // KLD-sampling (Fox 2003) counts the bins of the predicted particles (weighing moved none of
+    // them): the spread the motion model left before this scan's evidence, which is what the
+    // resampled set must cover.
+    const int n_next = std::clamp(kld_required(count_bins()), n_min_, n_max_);
     resample_systematic(n_next, static_cast<double>(rng() >> 11) * 0x1.0p-53);
     step.resampled = true;
   } else {

@@ -155,7 +155,7 @@ std::uint16_t RoomScene::to_report_mm(double r_m) const {
   const double r_mm = r_m * kMmPerM;
   if (!(r_mm <= kUrg04lxDmaxMm)) return 0;  // beyond DMAX: code 0, "possibly at 22 m" (A8)
   if (r_mm < kUrg04lxDminMm) return kUrg04lxDminMm;
-  return static_cast<std::uint16_t>(std::lround(r_mm));
+  return static_cast<std::uint16_t>(r_mm + 0.5);  // to the nearest mm (r_mm ≥ 20 here)
 }
 
 std::uint16_t RoomScene::step_range_mm(int step) const {
