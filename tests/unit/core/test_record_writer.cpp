@@ -245,9 +245,11 @@ TEST(RecordWriter, BatchedWritesWholeRecordsInOrderWithOneWritePerBatch) {
   EXPECT_GE(growths, static_cast<int>(bytes / kBatch) - 1) << "the batches were not flushed when full";
   EXPECT_LE(static_cast<std::size_t>(growths), batches);
   if (before && after) {
-    // One write() per batch: ≈ 40 for 3000 records, where the threaded writer makes 3000 (plus
-    // a doorbell write each).
-    EXPECT_LE(*after - *before, batches) << "write syscalls for " << kRecords << " records";
+    // One write() per batch: ≈ 30 for 3000 records, where the threaded writer makes 3000 (plus
+    // a doorbell write each). The count is the process's: under AddressSanitizer its runtime
+    // writes a few times of its own (11 more were seen), so the bound leaves room for that and
+    // still tells batches from one write per record.
+    EXPECT_LE(*after - *before, 2 * batches) << "write syscalls for " << kRecords << " records";
   }
   EXPECT_LT(w.stats().written, static_cast<std::uint64_t>(kRecords)) << "the last batch waits";
   w.stop();
