@@ -25,6 +25,21 @@ void Channels::silence_bells(bool on) {
   idle_bell.silence(on);
 }
 
+void Channels::release_sides() {
+  scans.release_sides();
+  bodies_to_srm.release_sides();
+  bodies.release_sides();
+  heads_to_srm.release_sides();
+  heads.release_sides();
+  heads_to_body.release_sides();
+  situation.release_sides();
+  ptu_commands.release_sides();
+  ptu_state.release_sides();
+  gaze.release_sides();
+  speech_heard.release_sides();
+  eyes_shown.release_sides();
+}
+
 namespace {
 
 // Time a threaded source waits for its device inside one step; short, so that stop is prompt.
@@ -336,6 +351,7 @@ std::array<Stage*, Pipeline::kStages> Pipeline::stages() {
 
 void Pipeline::start_threads() {
   if (threaded_) return;
+  channels_.release_sides();  // the stages may have stepped on this thread (lockstep) before
   channels_.silence_bells(false);
   silenced_ = false;
   source_wait_ = kSourceWait;

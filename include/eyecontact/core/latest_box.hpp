@@ -36,6 +36,12 @@ class LatestBox {
     published_.fetch_add(1, std::memory_order_relaxed);
   }
 
+  // Hands both sides to whichever threads use them next (see SpscQueue::release_sides).
+  void release_sides() {
+    writer_.release();
+    reader_.release();
+  }
+
   // Reader side. If a value newer than the last read exists, copies it into out and returns true;
   // otherwise leaves out untouched and returns false.
   bool take(T& out) {

@@ -53,6 +53,14 @@ class SpscQueue {
     return ring_.consume_all(f);
   }
 
+  // Hands both sides to whichever threads use them next (debug builds check the contract): for a
+  // pipeline that steps on one thread and then starts its workers. Call it while neither side is
+  // in use.
+  void release_sides() {
+    producer_.release();
+    consumer_.release();
+  }
+
   std::size_t capacity() const { return capacity_; }
   std::size_t size_approx() const { return ring_.read_available(); }  // consumer's view
   std::uint64_t pushed() const { return pushed_.load(std::memory_order_relaxed); }

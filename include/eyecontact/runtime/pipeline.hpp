@@ -60,6 +60,8 @@ struct Channels {
   Doorbell idle_bell;             // for stages without input queues (sources); rung on stop
   // Lockstep: no stage thread sleeps on the bells, so ringing them is no system call.
   void silence_bells(bool on);
+  // Every hand-off's sides to the threads that use them next (start_threads after lockstep steps).
+  void release_sides();
 };
 
 class Stage {
