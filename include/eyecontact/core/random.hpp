@@ -15,20 +15,26 @@
 
 namespace eyecontact {
 
+// SplitMix64 (Steele, Lea, Flood 2014): one 64-bit value to a well-mixed one; seeds engines and
+// derives independent stream seeds from one session seed.
+constexpr std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
 // xoshiro256** (Blackman & Vigna, "Scrambled linear pseudorandom number generators", 2018), its
-// state seeded by SplitMix64 from one 64-bit seed: a few cycles per output where std::mt19937_64
-// refills a 2.5 KB state, and specified by its recurrence alone, so the same seed gives the same
-// numbers everywhere.
+// state the SplitMix64 sequence of one 64-bit seed: a few cycles per output where
+// std::mt19937_64 refills a 2.5 KB state, and specified by its recurrence alone, so the same seed
+// gives the same numbers everywhere.
 class Xoshiro256 {
  public:
   using result_type = std::uint64_t;
   explicit Xoshiro256(std::uint64_t seed) {
     for (std::uint64_t& word : s_) {
+      word = splitmix64(seed);
       seed += 0x9E3779B97F4A7C15ull;
-      std::uint64_t z = seed;
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      word = z ^ (z >> 31);
     }
   }
   static constexpr result_type min() { return 0; }

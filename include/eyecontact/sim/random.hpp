@@ -9,17 +9,13 @@
 #include <random>
 
 #include "eyecontact/core/geometry.hpp"
+#include "eyecontact/core/random.hpp"
 
 namespace eyecontact::sim {
 
-// SplitMix64 (Steele, Lea, Flood 2014): turns one session seed into independent stream seeds,
-// so that, e.g., the head-tracker noise does not shift the participant's choices.
-constexpr std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+// SplitMix64 (core/random.hpp) turns one session seed into independent stream seeds, so that,
+// e.g., the head-tracker noise does not shift the participant's choices.
+using eyecontact::splitmix64;
 // Stream ids of the simulation's generators (one per component).
 enum class Stream : std::uint64_t { kParticipant = 1, kHeadTracker = 2 };
 constexpr std::uint64_t stream_seed(std::uint64_t seed, Stream s) {

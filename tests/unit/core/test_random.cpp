@@ -10,6 +10,12 @@
 namespace eyecontact {
 namespace {
 
+TEST(SplitMix64, GivesThePublishedSequence) {
+  // The reference generator's first two outputs from state 0 (each call adds the golden gamma).
+  EXPECT_EQ(splitmix64(0), 0xE220A8397B1DCDAFull);
+  EXPECT_EQ(splitmix64(0x9E3779B97F4A7C15ull), 0x6E789E6AA1B965F4ull);
+}
+
 TEST(Xoshiro256, SameSeedSameStreamAndItsBitsAreUniform) {
   Xoshiro256 a(42), b(42), c(43);
   bool differs = false;
