@@ -101,9 +101,9 @@ void RecordWriter::flush() {
   if (!batch_stopped_) flush_batch_locked();
 }
 
-void RecordWriter::stop_batched(Nanos drain_for) {
+bool RecordWriter::stop_batched(Nanos drain_for) {
   std::lock_guard lock(batch_mutex_);
-  if (batch_stopped_) return;
+  if (batch_stopped_) return false;
   batch_stopped_ = true;
   // I/O deadlines are real time even when the session clock is virtual.
   const Nanos deadline = io_clock_.now() + drain_for;
@@ -119,6 +119,7 @@ void RecordWriter::stop_batched(Nanos drain_for) {
     batch_records_ = 0;
   }
   sync_if_due(true);
+  return true;
 }
 
 bool RecordWriter::write_line(std::string_view line) {
@@ -213,11 +214,7 @@ void RecordWriter::run() {
 
 void RecordWriter::stop(Nanos drain_for) {
   if (batched()) {
-    {
-      std::lock_guard lock(batch_mutex_);
-      if (batch_stopped_) return;
-    }
-    stop_batched(drain_for);
+    if (!stop_batched(drain_for)) return;  // stopped before
   } else {
     if (!thread_.joinable()) return;
     // I/O deadlines are real time even when the session clock is virtual.

@@ -102,7 +102,7 @@ class RecordWriter final : public RecordSink {
   void sync_if_due(bool force);
   bool submit_batched(Record& record);
   bool flush_batch_locked();  // batch_mutex_ held; true when the batch is empty afterwards
-  void stop_batched(Nanos drain_for);
+  bool stop_batched(Nanos drain_for);  // false when it had stopped before
 
   Options options_;
   const Clock& clock_;

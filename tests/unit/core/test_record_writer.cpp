@@ -139,6 +139,16 @@ TEST(RecordWriter, UnwritableFolderIsAClearError) {
   }
 }
 
+// After 200 submits to /dev/full and stop(): nothing written, ENOSPC reported, and every record
+// accounted for, refused at the door or counted as unwritten at stop.
+void expect_all_lost_to_a_full_disk(const RecordWriter::Stats& s, int accepted, int refused) {
+  EXPECT_EQ(s.written, 0u);
+  EXPECT_EQ(s.last_errno, ENOSPC);
+  EXPECT_EQ(s.lost_queue_full, static_cast<std::uint64_t>(refused));
+  EXPECT_EQ(s.lost_unwritten, static_cast<std::uint64_t>(accepted));
+  EXPECT_EQ(s.lost(), 200u);
+}
+
 TEST(RecordWriter, FullDiskIsCountedReportedAndSurvived) {
   // /dev/full accepts open() and fails every write() with ENOSPC, like a full disk.
   if (access("/dev/full", W_OK) != 0) GTEST_SKIP() << "/dev/full not available";
@@ -157,14 +167,8 @@ TEST(RecordWriter, FullDiskIsCountedReportedAndSurvived) {
     std::this_thread::sleep_for(1ms);
   ASSERT_GT(w.stats().write_errors, 0u) << "no failed write within 10 s";
   w.stop(50ms);
-  const auto s = w.stats();
-  EXPECT_EQ(s.written, 0u);
-  EXPECT_GT(s.write_errors, 0u);
-  EXPECT_EQ(s.last_errno, ENOSPC);
-  // Every record is accounted for: refused at the door or counted as unwritten at stop.
-  EXPECT_EQ(s.lost_queue_full, static_cast<std::uint64_t>(refused));
-  EXPECT_EQ(s.lost_unwritten, static_cast<std::uint64_t>(accepted));
-  EXPECT_EQ(s.lost(), 200u);
+  EXPECT_GT(w.stats().write_errors, 0u);
+  expect_all_lost_to_a_full_disk(w.stats(), accepted, refused);
 }
 
 TEST(RecordWriter, OversizedRecordIsCountedAndAnnouncedInTheFile) {
@@ -361,13 +365,8 @@ TEST(RecordWriter, BatchedFullDiskIsCountedAndSurvived) {
   EXPECT_GT(accepted, 0);
   EXPECT_GT(refused, 0) << "the batch never filled: the test is void";
   w.stop(50ms);
-  const auto s = w.stats();
-  EXPECT_EQ(s.written, 0u);
-  EXPECT_GT(s.write_errors, 1u) << "the stop retried the batch";
-  EXPECT_EQ(s.last_errno, ENOSPC);
-  EXPECT_EQ(s.lost_queue_full, static_cast<std::uint64_t>(refused));
-  EXPECT_EQ(s.lost_unwritten, static_cast<std::uint64_t>(accepted));
-  EXPECT_EQ(s.lost(), 200u);
+  EXPECT_GT(w.stats().write_errors, 1u) << "the stop retried the batch";
+  expect_all_lost_to_a_full_disk(w.stats(), accepted, refused);
 }
 
 TEST(RecordWriter, BatchedOversizedRecordIsAnnouncedInTheFile) {
