@@ -3,8 +3,8 @@ project(eyecontact VERSION 0.1.0 LANGUAGES CXX)
 
 # eyecontact: a real-time daemon that makes eye contact with a person proactively.
 # One library per module; folders under src/ and include/eyecontact/ mirror them.
-# Floors run one way: core <- devices, tracking, vision, output <- behaviour <- runtime <- sim <-
-# apps. The runtime knows the robot only; the simulated lab (sim) plugs in behind its Rig seam.
+# Floors run one way: core <- devices, tracking, media <- vision, output <- behaviour <- runtime
+# <- sim <- apps. The runtime knows the robot only; the simulated lab (sim) plugs in behind its Rig seam.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -2,6 +2,7 @@
 add_subdirectory(core)
 add_subdirectory(devices)
 add_subdirectory(tracking)
+add_subdirectory(media)
 add_subdirectory(vision)
 add_subdirectory(output)
 add_subdirectory(behaviour)

@@ -17,5 +17,7 @@ target_link_libraries(eyecontact PRIVATE eyecontact::runtime eyecontact::sim eye
 target_compile_definitions(eyecontact PRIVATE EYECONTACT_SIM=1)
 # `eyecontact eyes` and `eyecontact say` (commands/eyes.cpp, commands/say.cpp).
 target_link_libraries(eyecontact PRIVATE eyecontact::output)
+# Its image and video commands (head, head-truth, eyes), like eyecontactd, reach OpenCV's videoio
+# and imgcodecs only through the media plugin (include/eyecontact/media/media.hpp).
 
 set_target_properties(eyecontactd eyecontact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

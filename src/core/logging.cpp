@@ -13,7 +13,7 @@
 namespace eyecontact::logging {
 namespace {
 std::mutex g_mutex;
-bool g_initialised = false;
+bool g_pool = false;  // the async loggers' thread pool is made
 
 bool known_level(std::string_view s) {
   return s == "trace" || s == "debug" || s == "info" || s == "warn" || s == "warning" ||
@@ -50,10 +50,11 @@ std::string check_levels(std::string_view spec) {
 
 void init(const Options& options) {
   std::lock_guard lock(g_mutex);
-  if (!g_initialised) {
+  if (!options.lockstep && !g_pool) {
     // 8192 queued messages, one background thread. overrun_oldest: a burst loses old log lines
-    // rather than ever blocking a real-time thread. Lockstep: 1024, and a full queue waits.
-    spdlog::init_thread_pool(options.lockstep ? 1024 : 8192, 1);
+    // rather than ever blocking a real-time thread.
+    spdlog::init_thread_pool(8192, 1);
+    g_pool = true;
   }
   spdlog::drop_all();
   std::vector<spdlog::sink_ptr> sinks;
@@ -62,10 +63,13 @@ void init(const Options& options) {
     sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(options.file, false));
   }
   for (auto name : kLoggers) {
-    auto logger = std::make_shared<spdlog::async_logger>(
-        std::string(name), sinks.begin(), sinks.end(), spdlog::thread_pool(),
-        options.lockstep ? spdlog::async_overflow_policy::block
-                         : spdlog::async_overflow_policy::overrun_oldest);
+    // Lockstep: synchronous loggers, written by the one thread that logs (no queue, no thread).
+    std::shared_ptr<spdlog::logger> logger =
+        options.lockstep
+            ? std::make_shared<spdlog::logger>(std::string(name), sinks.begin(), sinks.end())
+            : std::make_shared<spdlog::async_logger>(std::string(name), sinks.begin(),
+                                                     sinks.end(), spdlog::thread_pool(),
+                                                     spdlog::async_overflow_policy::overrun_oldest);
     logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%-5l%$ [%n] %v");
     logger->flush_on(spdlog::level::warn);
     spdlog::register_logger(logger);
@@ -79,7 +83,6 @@ void init(const Options& options) {
   // Real time: a thread flushes every second (warnings flush at once). A lockstep session lasts
   // well under a second of wall time: it flushes at shutdown, and needs no thread for it.
   if (!options.lockstep) spdlog::flush_every(std::chrono::seconds(1));
-  g_initialised = true;
 }
 
 std::shared_ptr<spdlog::logger> get(LoggerName name) {
@@ -94,7 +97,7 @@ std::shared_ptr<spdlog::logger> get(LoggerName name) {
 void shutdown() {
   std::lock_guard lock(g_mutex);
   spdlog::shutdown();
-  g_initialised = false;
+  g_pool = false;
 }
 
 }  // namespace eyecontact::logging

@@ -14,11 +14,9 @@
 #include <cstring>
 
 #include <fmt/format.h>
-#include <opencv2/highgui.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "eyecontact/core/logging.hpp"
+#include "eyecontact/media/media.hpp"
 
 namespace eyecontact::output {
 
@@ -118,6 +116,11 @@ void EyeDisplay::start() {
   auto log = logging::get("eyes");
   std::string why;
   use_window_ = display_available(params_.display, &why);
+  // The plugin loads here, at start-up, not in the render thread's first slot.
+  if ((use_window_ || !params_.video_path.empty()) && media::plugin(&why) == nullptr) {
+    log->warn("eyes: no window and no video without the media plugin ({})", why);
+    use_window_ = false;
+  }
   if (use_window_) {
     // Qt (OpenCV's highgui here) reads DISPLAY when the first window is made, on our thread.
     ::setenv("DISPLAY", params_.display.c_str(), 1);
@@ -140,6 +143,7 @@ void EyeDisplay::stop() {
 }
 
 void EyeDisplay::request_png(const std::string& path) {
+  media::plugin();  // loaded here (never the tick's thread), not by the render thread
   std::lock_guard lock(png_mutex_);
   png_request_ = path;
 }
@@ -206,12 +210,8 @@ void EyeDisplay::render_slot(Nanos slot) {
     if (lock.owns_lock() && !png_request_.empty()) png.swap(png_request_);
   }
   if (!png.empty()) {
-    bool ok = false;
-    try {
-      ok = cv::imwrite(png, frame_);
-    } catch (const cv::Exception&) {
-      ok = false;
-    }
+    const media::Plugin* media = media::plugin();
+    const bool ok = media != nullptr && media->write_image(png, frame_);
     (ok ? pngs_saved_ : png_failures_).fetch_add(1, std::memory_order_relaxed);
     if (!ok) logging::get("eyes")->warn("eyes: cannot write {}", png);
   }
@@ -248,29 +248,25 @@ void EyeDisplay::run() {
 }
 
 void EyeDisplay::open_window() {
+  const media::Plugin* media = media::plugin();
   try {
-    // Frames are rendered at the projector's resolution: no aspect-ratio bars, no toolbar.
-    // Without a window manager (a bare X server on the robot, Xvfb) "full screen" is only a
-    // hint, so the window is also placed at the origin with the frame's size.
-    cv::namedWindow(params_.window_name,
-                    cv::WINDOW_NORMAL | cv::WINDOW_FREERATIO | cv::WINDOW_GUI_NORMAL);
-    cv::moveWindow(params_.window_name, 0, 0);
-    cv::resizeWindow(params_.window_name, params_.renderer.width_px, params_.renderer.height_px);
-    cv::setWindowProperty(params_.window_name, cv::WND_PROP_FULLSCREEN, cv::WINDOW_FULLSCREEN);
-    window_open_ = true;
-  } catch (const cv::Exception& e) {
+    // At the projector's resolution, borderless, full screen (media::Plugin::open_window).
+    if (media != nullptr)
+      window_ = media->open_window(params_.window_name, params_.renderer.width_px,
+                                   params_.renderer.height_px);
+  } catch (const std::exception& e) {
     logging::get("eyes")->warn("eyes: cannot open the eye window: {}", e.what());
-    window_open_ = false;
+    window_.reset();
   }
+  window_open_ = window_ != nullptr;
   window_flag_.store(window_open_, std::memory_order_relaxed);
 }
 
 void EyeDisplay::show_window() {
   try {
-    cv::imshow(params_.window_name, frame_);
-    cv::waitKey(1);  // lets the GUI toolkit draw
+    window_->show(frame_);
     frames_shown_.fetch_add(1, std::memory_order_relaxed);
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {
     logging::get("eyes")->warn("eyes: the eye window failed ({}); running headless", e.what());
     window_open_ = false;
     window_flag_.store(false, std::memory_order_relaxed);
@@ -278,12 +274,7 @@ void EyeDisplay::show_window() {
 }
 
 void EyeDisplay::close_window() {
-  if (!window_open_) return;
-  try {
-    cv::destroyWindow(params_.window_name);
-    cv::waitKey(1);
-  } catch (const cv::Exception&) {
-  }
+  window_.reset();  // destroys the window
   window_open_ = false;
   window_flag_.store(false, std::memory_order_relaxed);
 }
@@ -292,12 +283,12 @@ void EyeDisplay::open_video() {
   if (params_.video_path.empty() || video_tried_) return;
   video_tried_ = true;  // one file per EyeDisplay: never reopened (that would truncate it)
   // OpenCV's own MJPEG/AVI writer: no FFmpeg or GStreamer plugin needed, works headless.
-  auto writer = std::make_unique<cv::VideoWriter>();
-  const bool ok = writer->open(params_.video_path, cv::CAP_OPENCV_MJPEG,
-                               cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), params_.fps,
-                               cv::Size(params_.renderer.width_px, params_.renderer.height_px),
-                               true);
-  if (!ok) {
+  const media::Plugin* media = media::plugin();
+  auto writer = media != nullptr ? media->open_mjpeg(params_.video_path, params_.fps,
+                                                      params_.renderer.width_px,
+                                                      params_.renderer.height_px)
+                                 : nullptr;
+  if (!writer) {
     logging::get("eyes")->warn("eyes: cannot record {}; no video", params_.video_path);
     return;
   }

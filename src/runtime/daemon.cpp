@@ -18,6 +18,7 @@
 #include "eyecontact/behaviour/method_table.hpp"
 #include "eyecontact/behaviour/srm.hpp"
 #include "eyecontact/devices/ptu/driver.hpp"
+#include "eyecontact/media/media.hpp"
 #include "eyecontact/output/eye_display.hpp"
 #include "eyecontact/output/speaker.hpp"
 #include "eyecontact/runtime/behaviour_shell.hpp"
@@ -192,6 +193,19 @@ std::variant<SessionSetup, int> prepare_session(const DaemonOptions& o) {
   const std::string config_sha = Sha256::hex(effective);
   if (o.check_config) {
     std::cout << "config OK: " << source << " (sha256 " << config_sha << ")\n" << effective;
+    // A robot config that needs OpenCV's camera, window or video code: say where it comes from
+    // (a missing plugin costs the camera and the eye window, which the daemon survives).
+    const bool media = !o.sim && (cfg.vision.source == HeadInput::kCamera ||
+                                  cfg.vision.fdm.device != "none" ||
+                                  cfg.output.eyes.record_video || cfg.output.eyes.display != "none");
+    if (media) {
+      std::string why;
+      if (media::plugin(&why) != nullptr)
+        std::cerr << "media plugin: " << media::loaded_path() << "\n";
+      else
+        std::cerr << "eyecontactd: warning: no media plugin, so no camera, eye window or "
+                     "eyes.avi: " << why << "\n";
+    }
     return kExitOk;
   }
 

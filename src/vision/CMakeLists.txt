@@ -26,9 +26,8 @@ eyecontact_module(vision
     ${CMAKE_CURRENT_SOURCE_DIR}/forehead_gaze_source.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/udp_head_source.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/head_truth.cpp
-  DEPENDS eyecontact::core eyecontact::vision_codec
-    opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_dnn opencv_objdetect
-    opencv_calib3d opencv_aruco)
+  DEPENDS eyecontact::core eyecontact::vision_codec eyecontact::media
+    opencv_core opencv_imgproc opencv_dnn opencv_objdetect opencv_calib3d opencv_aruco)
 # dlib-1.pc lists BLAS, LAPACK, libjpeg, libpng as file paths (LDFLAGS_OTHER); as link items
 # they land after the objects that need them.
 target_link_libraries(eyecontact_vision PRIVATE ${DLIB_LINK_LIBRARIES} ${DLIB_LDFLAGS_OTHER})

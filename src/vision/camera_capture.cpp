@@ -13,6 +13,7 @@
 
 #include "eyecontact/core/logging.hpp"
 #include "eyecontact/core/service_network.hpp"
+#include "eyecontact/media/media.hpp"
 
 namespace eyecontact::vision {
 
@@ -68,34 +69,26 @@ CameraCapture::~CameraCapture() = default;
 
 bool CameraCapture::open() {
   const auto log = logging::get("camera");
+  std::string why;
+  if (!cap_) {
+    if (const media::Plugin* p = media::plugin(&why)) cap_ = p->new_reader();
+  }
   bool ok = false;
-  try {
+  if (cap_) {
     if (kind_ == CaptureKind::kDevice) {
-      const bool index = options_.device.find_first_not_of("0123456789") == std::string::npos;
-      ok = index ? cap_.open(std::stoi(options_.device), cv::CAP_V4L2)
-                 : cap_.open(options_.device, cv::CAP_V4L2);
-      if (ok) {
-        cap_.set(cv::CAP_PROP_FOURCC, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'));
-        cap_.set(cv::CAP_PROP_FRAME_WIDTH, options_.width_px);
-        cap_.set(cv::CAP_PROP_FRAME_HEIGHT, options_.height_px);
-        cap_.set(cv::CAP_PROP_FPS, options_.fps);
-        cap_.set(cv::CAP_PROP_BUFFERSIZE, 1);  // the newest frame, not a queue of old ones
-      }
+      ok = cap_->open_device(options_.device, options_.width_px, options_.height_px,
+                             options_.fps);
     } else if (kind_ == CaptureKind::kStream) {
       // A camera that vanished must not block the thread for FFmpeg's default 30 s.
-      const int timeout_ms = static_cast<int>(kStreamTimeout.count());
-      ok = cap_.open(options_.device, cv::CAP_FFMPEG,
-                     {cv::CAP_PROP_OPEN_TIMEOUT_MSEC, timeout_ms, cv::CAP_PROP_READ_TIMEOUT_MSEC,
-                      timeout_ms});
+      ok = cap_->open_stream(options_.device, static_cast<int>(kStreamTimeout.count()));
     } else {
-      ok = cap_.open(options_.device,
-                     kind_ == CaptureKind::kSequence ? cv::CAP_IMAGES : cv::CAP_ANY);
+      ok = cap_->open_file(options_.device, kind_ == CaptureKind::kSequence);
     }
-  } catch (const cv::Exception& e) {
-    log->warn("camera {}: {}", options_.device, e.what());
-    ok = false;
+    why = cap_->last_error();
+  } else {
+    why = "no video input (OpenCV's media plugin): " + why;
   }
-  if (!ok || !cap_.isOpened()) {
+  if (!ok) {
     ++stats_.open_failures;
     health_.down(DeviceFault::kOpenFailed);
     if (stats_.open_failures == 1 || stats_.open_failures % 60 == 0) {
@@ -105,9 +98,10 @@ bool CameraCapture::open() {
               ? ip_policy_refusal(options_.device, std::chrono::milliseconds(500),
                                   options_.probe_connect)
               : std::string();
+      if (refusal.empty() && !why.empty()) why = ": " + why;
       log->warn("camera {}: cannot open (attempt {}){}, retrying every {:.1f} s",
                 options_.device, stats_.open_failures,
-                refusal.empty() ? std::string() : ": " + refusal, options_.reconnect_interval_s);
+                refusal.empty() ? why : ": " + refusal, options_.reconnect_interval_s);
     }
     return false;
   }
@@ -115,9 +109,8 @@ bool CameraCapture::open() {
     ++stats_.reconnects;
     log->info("camera {}: reconnected", options_.device);
   } else {
-    log->info("camera {}: open, {}x{} at {:.1f} fps", options_.device,
-              static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_WIDTH)),
-              static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_HEIGHT)), cap_.get(cv::CAP_PROP_FPS));
+    log->info("camera {}: open, {}x{} at {:.1f} fps", options_.device, cap_->width_px(),
+              cap_->height_px(), cap_->fps());
   }
   ever_opened_ = true;
   stats_.connected = true;
@@ -163,14 +156,9 @@ bool CameraCapture::read(CapturedFrame& out, std::chrono::milliseconds timeout) 
     }
     clock_.sleep_until(due);
   }
-  bool ok = false;
-  try {
-    ok = cap_.grab();
-    out.stamp = clock_.now();
-    if (ok) ok = cap_.retrieve(out.image) && !out.image.empty();
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
+  bool ok = cap_->grab();
+  out.stamp = clock_.now();
+  if (ok) ok = cap_->retrieve(out.image);
   if (!ok) {
     if (!live()) {
       finished_ = true;  // end of the file or sequence
@@ -180,7 +168,7 @@ bool CameraCapture::read(CapturedFrame& out, std::chrono::milliseconds timeout) 
     }
     ++stats_.read_failures;
     stats_.connected = false;
-    cap_.release();
+    cap_->release();
     health_.down(::access(options_.device.c_str(), F_OK) == 0 || options_.device.rfind("/dev/", 0) != 0
                      ? DeviceFault::kSilent
                      : DeviceFault::kUnplugged);

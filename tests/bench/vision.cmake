@@ -2,4 +2,4 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_vision ${CMAKE_CURRENT_LIST_DIR}/bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE eyecontact_options eyecontact::vision
-  benchmark::benchmark_main)
+  opencv_imgcodecs benchmark::benchmark_main)

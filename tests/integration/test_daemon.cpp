@@ -146,6 +146,35 @@ TEST(Daemon, CheckConfigPrintsTheEffectiveConfig) {
   EXPECT_NE(p.out().find("duration_s: 7"), std::string::npos) << p.out();
 }
 
+// OpenCV's camera, window and video code is a plugin (include/eyecontact/media/media.hpp): a
+// simulated session never loads it (a plugin path that does not exist would be warned about),
+// and a robot config's check names the one the daemon would load.
+TEST(Daemon, ASimulatedSessionNeverLoadsTheMediaPluginTheRobotsCheckNamesIt) {
+  test_support::TempDir dir;
+  const std::string missing = dir.path() + "/missing/eyecontact-media.so";
+  Process sim(kDaemon, {"--sim", "--fast", "--duration", "5", "--log-dir", dir.path()},
+              {{"EYECONTACT_MEDIA_PLUGIN", missing}}, dir.path());
+  ASSERT_EQ(sim.wait_exit(30s), 0) << sim.err();
+  std::ifstream log(only_session(dir.path()) / "operator.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("session"), std::string::npos);
+  EXPECT_EQ(text.find("media"), std::string::npos) << text;
+  EXPECT_EQ(sim.err().find("media"), std::string::npos) << sim.err();
+
+  Process robot(kDaemon, {"--check-config"}, {{"EYECONTACT_MEDIA_PLUGIN", ""}});
+  ASSERT_EQ(robot.wait_exit(10s), 0) << robot.err();
+  const auto at = robot.err().find("media plugin: ");
+  ASSERT_NE(at, std::string::npos) << robot.err();
+  const std::string path =
+      robot.err().substr(at + 14, robot.err().find('\n', at) - at - 14);
+  EXPECT_TRUE(fs::exists(path)) << path;
+
+  Process without(kDaemon, {"--check-config"}, {{"EYECONTACT_MEDIA_PLUGIN", missing}});
+  ASSERT_EQ(without.wait_exit(10s), 0) << without.err();  // a warning: the daemon survives it
+  EXPECT_NE(without.err().find("warning: no media plugin"), std::string::npos) << without.err();
+  EXPECT_NE(without.err().find(missing + ": no such file"), std::string::npos) << without.err();
+}
+
 TEST(Daemon, FastSimulationWritesACompleteSessionFolder) {
   test_support::TempDir dir;
   Process p(kDaemon, {"--sim", "--fast", "--duration", "20", "--seed", "9", "--condition", "M3",

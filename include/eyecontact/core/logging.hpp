@@ -41,10 +41,10 @@ struct Options {
   std::string levels = "info";  // config logging.level
   std::string cli_levels;       // --log-level, applied last
   std::string file;             // operator.log path, empty = stderr only
-  // The fast lockstep simulation: no real-time thread to protect, so a full queue makes the
-  // logging thread wait instead of losing old lines, and the queue is small (it is made, and
-  // its pages touched, in every session a study forks); no once-a-second flushing thread (the
-  // session lasts well under a second; warnings flush at once, the rest at shutdown).
+  // The fast lockstep simulation: no real-time thread to protect, so the loggers are synchronous
+  // (no queue and no logging thread to make in every session a study forks, and no line is ever
+  // lost); no once-a-second flushing thread (the session lasts well under a second; warnings
+  // flush at once, the rest at shutdown).
   bool lockstep = false;
 };
 

@@ -2,7 +2,9 @@
 // EyeDisplay: the EBM's imperative shell. Its own thread renders the eyes at a fixed rate from
 // the latest EyeCommand, shows them in a full-screen OpenCV window on the projector's X display
 // (only when one is configured and reachable; headless is normal), optionally records every
-// frame slot to an MJPG .avi (works headless) and saves PNG frames on request.
+// frame slot to an MJPG .avi (works headless) and saves PNG frames on request. Window, video and
+// PNG go through the media plugin (include/eyecontact/media/media.hpp), loaded only when one of
+// them is wanted: headless, unrecorded eyes (a simulated session's) never load it.
 //
 // Threading contract: ONE producer thread calls command() (the 30 Hz loop): a LatestBox publish,
 // wait-free, never allocates; the newest command wins (commands carry the whole state). stats()
@@ -30,9 +32,10 @@
 #include "eyecontact/output/eye_animator.hpp"
 #include "eyecontact/output/eye_renderer.hpp"
 
-namespace cv {
+namespace eyecontact::media {
 class VideoWriter;
-}
+class Window;
+}  // namespace eyecontact::media
 
 namespace eyecontact::output {
 
@@ -110,10 +113,11 @@ class EyeDisplay {
   EyeAnimator animator_;              // render side only
   LatestBox<EyeCommand> box_;
   cv::Mat frame_;                     // render side only
-  std::unique_ptr<cv::VideoWriter> video_;
+  std::unique_ptr<media::VideoWriter> video_;  // media plugin (include/eyecontact/media)
+  std::unique_ptr<media::Window> window_;
   bool video_tried_ = false;
   bool use_window_ = false;
-  bool window_open_ = false;
+  bool window_open_ = false;          // window_ is open and has not failed
   std::thread thread_;
   std::atomic<bool> stop_{false};
   bool have_first_ = false;

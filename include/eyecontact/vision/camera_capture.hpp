@@ -1,5 +1,6 @@
 #pragma once
-// Camera capture on cv::VideoCapture: a V4L2 device (/dev/videoN or an index), a network camera's
+// Camera capture on OpenCV's videoio (through the media plugin, include/eyecontact/media/media.hpp,
+// loaded by the first open): a V4L2 device (/dev/videoN or an index), a network camera's
 // stream (an IP camera's MJPEG over HTTP, RTSP; through FFmpeg, with open/read timeouts), a video file, or
 // an image sequence (a printf pattern such as frames/%04d.png). Frames are stamped with the
 // Clock when grab() returns. Live devices: frames missing by their stamps (a gap of more than
@@ -12,13 +13,17 @@
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include <opencv2/core/mat.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/devices/device_health.hpp"
+
+namespace eyecontact::media {
+class VideoReader;
+}
 
 namespace eyecontact::vision {
 
@@ -67,7 +72,6 @@ enum class CaptureKind { kDevice, kStream, kFile, kSequence };
 // video file. Devices and streams are live: they are not paced, never "end", and are reopened
 // when they stop delivering.
 CaptureKind capture_kind(const std::string& device);
-CaptureKind capture_kind(const std::string& device);
 
 class CameraCapture {
  public:
@@ -98,7 +102,7 @@ class CameraCapture {
   CaptureOptions options_;
   Clock& clock_;
   CaptureKind kind_;
-  cv::VideoCapture cap_;
+  std::unique_ptr<media::VideoReader> cap_;  // made by the first open()
   CaptureStats stats_;
   DeviceHealth health_;
   bool finished_ = false;

@@ -14,13 +14,13 @@
 #include <vector>
 
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/embedded_configs.hpp"
+#include "eyecontact/media/media.hpp"
 #include "eyecontact/output/blink_animation.hpp"
 #include "eyecontact/output/eye_display.hpp"
 #include "eyecontact/output/eye_renderer.hpp"
@@ -62,11 +62,13 @@ BlinkParams blink_params(const EyesConfig& e) {
 }
 
 bool write_png(const std::string& path, const cv::Mat& img) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, img);
-  } catch (const cv::Exception&) {
+  std::string why;
+  const media::Plugin* m = media::plugin(&why);
+  if (m == nullptr) {
+    std::cerr << "eyecontact eyes: cannot write " << path << ": no media plugin: " << why << "\n";
+    return false;
   }
+  const bool ok = m->write_image(path, img);
   if (!ok) std::cerr << "eyecontact eyes: cannot write " << path << "\n";
   return ok;
 }

@@ -19,13 +19,12 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/embedded_configs.hpp"
 #include "eyecontact/core/geometry.hpp"
+#include "eyecontact/media/media.hpp"
 #include "eyecontact/vision/face_analyzer.hpp"
 #include "eyecontact/vision/head_tracker.hpp"
 #include "registry.hpp"
@@ -163,11 +162,17 @@ int run_head(const HeadOptions& o) {
     std::cerr << me << ": " << e.what() << "\n";
     return eyecontact::kExitModel;
   }
+  std::string why;
+  const media::Plugin* media = media::plugin(&why);
+  if (media == nullptr) {
+    std::cerr << me << ": cannot read images or videos without the media plugin: " << why << "\n";
+    return eyecontact::kExitFailure;
+  }
   int status = 0;
   for (const std::string& in : o.inputs) {
-    const bool is_image = in.find('%') == std::string::npos && cv::haveImageReader(in);
-    if (is_image) {
-      const cv::Mat img = cv::imread(in, cv::IMREAD_COLOR);
+    const bool sequence = in.find('%') != std::string::npos;
+    if (!sequence && media->can_read_image(in)) {
+      const cv::Mat img = media->read_image(in);
       if (img.empty()) {
         std::cerr << me << ": cannot read image '" << in << "'\n";
         status = 1;
@@ -186,17 +191,17 @@ int run_head(const HeadOptions& o) {
       status = 1;
       continue;
     }
-    cv::VideoCapture cap(in);
-    if (!cap.isOpened()) {
+    const auto cap = media->new_reader();
+    if (!cap->open_file(in, sequence)) {
       std::cerr << me << ": cannot open '" << in << "' as an image, a video or an image sequence\n";
       status = 1;
       continue;
     }
-    double fps = cap.get(cv::CAP_PROP_FPS);
+    double fps = cap->fps();
     if (!(fps > 0.0 && fps < 1000.0)) fps = config.vision.camera.fps;
     tracker->reset();
     cv::Mat frame;
-    for (int i = 0; cap.read(frame); ++i) {
+    for (int i = 0; cap->grab() && cap->retrieve(frame); ++i) {
       if (o.bench) {
         bench(o, *tracker, config, frame, fmt::format("{} #{}", in, i));
         break;

@@ -17,11 +17,11 @@
 
 #include <fmt/format.h>
 #include <opencv2/aruco.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "eyecontact/core/exit_code.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/embedded_configs.hpp"
+#include "eyecontact/media/media.hpp"
 #include "eyecontact/vision/head_tracker.hpp"
 #include "eyecontact/vision/head_truth.hpp"
 #include "registry.hpp"
@@ -65,12 +65,18 @@ int run_head_truth(const TruthOptions& o) {
     std::cerr << me << ": " << e.what() << "\n";
     return eyecontact::kExitModel;
   }
-  cv::VideoCapture cap(o.recording);
-  if (!cap.isOpened()) {
+  std::string why;
+  const media::Plugin* media = media::plugin(&why);
+  if (media == nullptr) {
+    std::cerr << me << ": cannot read videos without the media plugin: " << why << "\n";
+    return eyecontact::kExitFailure;
+  }
+  const auto cap = media->new_reader();
+  if (!cap->open_file(o.recording, o.recording.find('%') != std::string::npos)) {
     std::cerr << me << ": cannot open '" << o.recording << "'\n";
     return eyecontact::kExitFailure;
   }
-  double fps = cap.get(cv::CAP_PROP_FPS);
+  double fps = cap->fps();
   if (!(fps > 0.0 && fps < 1000.0)) fps = config.vision.camera.fps;
   std::ofstream csv;
   if (!o.csv.empty()) {
@@ -86,7 +92,7 @@ int run_head_truth(const TruthOptions& o) {
   HeadTruthEvaluator eval(o.calibration_frames);
   cv::Mat frame;
   int n = 0;
-  for (; cap.read(frame); ++n) {
+  for (; cap->grab() && cap->retrieve(frame); ++n) {
     const CameraIntrinsics k = camera_intrinsics(config.vision.camera, frame.cols, frame.rows);
     const HeadFrame hf = tracker->update(frame, from_seconds(n / fps), k);
     const MarkerPose m = marker.detect(frame, k);

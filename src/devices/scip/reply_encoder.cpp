@@ -1,6 +1,7 @@
 #include "eyecontact/devices/scip/reply_encoder.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 
 #include "eyecontact/devices/scip/encoding.hpp"
@@ -53,6 +54,19 @@ std::string scan_block_echo(std::string_view request_echo, int remaining) {
   return e;
 }
 
+namespace {
+// Every value as W characters (A4), saturated as encode() does.
+template <std::size_t W>
+void encode_all(std::span<const std::uint16_t> values, char* out) {
+  constexpr std::uint32_t kMax = max_encodable(static_cast<int>(W));
+  for (std::uint16_t value : values) {
+    const std::uint32_t v = std::min<std::uint32_t>(value, kMax);
+    for (std::size_t i = 0; i < W; ++i)
+      *out++ = static_cast<char>(((v >> (6 * (W - 1 - i))) & kSixBitMask) + 0x30u);
+  }
+}
+}  // namespace
+
 void append_scan_reply(std::string& out, std::string_view echo, const Status& status,
                        std::uint32_t timestamp_ms, std::span<const std::uint16_t> values,
                        int width) {
@@ -61,20 +75,49 @@ void append_scan_reply(std::string& out, std::string_view echo, const Status& st
   char ts[4];
   encode(timestamp_ms, 4, ts);
   append_data_line(out, std::string_view(ts, 4));
-  DataLineWriter w(out);
-  char buf[4];
-  for (std::uint16_t v : values) {
-    encode(v, width, buf);
-    w.put(std::string_view(buf, static_cast<std::size_t>(width)));
+  // The data lines, written in place: every value's characters first, then cut into lines of 64
+  // with their sums (DataLineWriter's layout, a character at a time there, a line at a time here).
+  const std::size_t w = static_cast<std::size_t>(std::clamp(width, 1, 5));
+  const std::size_t chars = values.size() * w;
+  const std::size_t lines = (chars + kDataLineChars - 1) / kDataLineChars;
+  const std::size_t at = out.size();
+  out.resize(at + chars + 2 * lines + 1);
+  char* const base = out.data() + at;
+  // The characters go to the end of the new space, and the lines are moved down over them, so
+  // no scratch buffer is needed: line k's start (k·66) never passes line k's characters (2·lines
+  // + k·64 from the start).
+  char* const chars_at = base + 2 * lines;
+  switch (w) {
+    case 2: encode_all<2>(values, chars_at); break;
+    case 3: encode_all<3>(values, chars_at); break;
+    default:
+      for (std::size_t i = 0; i < values.size(); ++i)
+        encode(values[i], static_cast<int>(w), chars_at + i * w);
   }
-  w.finish();
-  out += '\n';
+  char* dst = base;
+  for (std::size_t k = 0; k < lines; ++k) {
+    const std::size_t n = std::min(kDataLineChars, chars - k * kDataLineChars);
+    const char* src = chars_at + k * kDataLineChars;
+    std::uint32_t line_sum = 0;
+    for (std::size_t i = 0; i < n; ++i) line_sum += static_cast<unsigned char>(src[i]);
+    std::memmove(dst, src, n);
+    dst += n;
+    *dst++ = static_cast<char>((line_sum & kSixBitMask) + 0x30u);
+    *dst++ = '\n';
+  }
+  *dst = '\n';
 }
 
 std::size_t cluster_ranges(std::span<const std::uint16_t> ranges_by_step, const ScanParams& p,
                            std::uint16_t dmin_mm, std::span<std::uint16_t> out) {
   const int cluster = p.cluster == 0 ? 1 : p.cluster;
   const int last = std::min<int>(p.end, static_cast<int>(ranges_by_step.size()) - 1);
+  if (cluster == 1) {  // every step its own value: a copy
+    if (p.start > last) return 0;
+    const std::size_t n = std::min(out.size(), static_cast<std::size_t>(last - p.start + 1));
+    std::copy_n(ranges_by_step.begin() + p.start, n, out.begin());
+    return n;
+  }
   std::size_t n = 0;
   for (int s = p.start; s <= last && n < out.size(); s += cluster) {
     std::uint16_t best_valid = std::numeric_limits<std::uint16_t>::max();

@@ -122,23 +122,46 @@ RoomScene::RoomScene(RoomSceneConfig config)
     : config_(std::move(config)), noise_rng_(config_.noise_seed) {
   for (int step = 0; step < kUrg04lxStepCount; ++step) {
     const double a = urg04lx_step_to_rad(step);
-    step_dirs_[static_cast<std::size_t>(step)] = {std::cos(a), std::sin(a)};
+    const auto s = static_cast<std::size_t>(step);
+    step_dirs_[s] = {std::cos(a), std::sin(a)};
+    walls_m_[s] = walls_m(step_dirs_[s].first, step_dirs_[s].second);
   }
-  frames_.reserve(config_.ellipses.size());
-  for (const SceneEllipse& e : config_.ellipses) frames_.push_back(EllipseFrame::of(e));
+  set_frames();
 }
 
 void RoomScene::set_ellipses(std::span<const SceneEllipse> ellipses) {
   config_.ellipses.assign(ellipses.begin(), ellipses.end());
-  frames_.resize(ellipses.size());
-  for (std::size_t i = 0; i < ellipses.size(); ++i) frames_[i] = EllipseFrame::of(ellipses[i]);
+  set_frames();
+}
+
+void RoomScene::set_frames() {
+  const std::size_t n = config_.ellipses.size();
+  frames_.resize(n);
+  spans_.resize(n);
+  constexpr double kStepRad = 2.0 * kPi / kUrg04lxStepsPerRev;
+  for (std::size_t i = 0; i < n; ++i) {
+    const SceneEllipse& e = config_.ellipses[i];
+    frames_[i] = EllipseFrame::of(e);
+    const double d = std::hypot(e.x_m, e.y_m), r = std::max(e.a_m, e.b_m);
+    if (!(d > r * 1.0001)) {
+      spans_[i] = {0, kUrg04lxMaxStep};
+      continue;
+    }
+    const double centre = std::atan2(e.y_m, e.x_m), half = std::asin(r / d);
+    const double lo = (centre - half) / kStepRad + kUrg04lxFrontStep - 1.0;
+    const double hi = (centre + half) / kStepRad + kUrg04lxFrontStep + 1.0;
+    // The steps cover −135°…+135° only: a span through the back (±180°) is clipped at both ends.
+    spans_[i] = {static_cast<int>(std::clamp(std::floor(lo), 0.0, double{kUrg04lxMaxStep})),
+                 static_cast<int>(std::clamp(std::ceil(hi), 0.0, double{kUrg04lxMaxStep}))};
+    if (centre - half < -kPi || centre + half > kPi) spans_[i] = {0, kUrg04lxMaxStep};
+  }
 }
 
 double RoomScene::range_m(double angle_rad) const {
   return ray_m(std::cos(angle_rad), std::sin(angle_rad));
 }
 
-double RoomScene::ray_m(double dx, double dy) const {
+double RoomScene::walls_m(double dx, double dy) const {
   const double x_min = -config_.laser_to_back_wall_m;
   const double x_max = config_.depth_m - config_.laser_to_back_wall_m;
   const double y_half = config_.width_m / 2.0;
@@ -147,6 +170,11 @@ double RoomScene::ray_m(double dx, double dy) const {
   if (dx < 0.0) best = std::min(best, x_min / dx);
   if (dy > 0.0) best = std::min(best, y_half / dy);
   if (dy < 0.0) best = std::min(best, -y_half / dy);
+  return best;
+}
+
+double RoomScene::ray_m(double dx, double dy) const {
+  double best = walls_m(dx, dy);
   for (const EllipseFrame& f : frames_) best = std::min(best, ray_ellipse(dx, dy, f));
   return best;
 }
@@ -163,24 +191,45 @@ std::uint16_t RoomScene::step_range_mm(int step) const {
 }
 
 void RoomScene::fill(std::span<std::uint16_t> ranges_by_step, Nanos /*scan_start*/) {
-  for (std::size_t s = 0; s < ranges_by_step.size(); ++s) {
-    // Each step's direction from the table (the same cos and sin as range_m's), each ellipse's
-    // frame from set_ellipses(): per ray only the intersections.
-    double r_m = s < step_dirs_.size()
-                     ? ray_m(step_dirs_[s].first, step_dirs_[s].second)
-                     : range_m(urg04lx_step_to_rad(static_cast<int>(s)));
-    if (config_.range_noise_scale > 0.0 && std::isfinite(r_m)) {
-      const double accuracy_m = r_m < 1.0 ? 0.010 : 0.010 * r_m;  // URG-04LX datasheet
+  // The walls' ranges from the table, then each ellipse over the steps its span covers (the
+  // same directions as range_m's, each ellipse's frame from set_ellipses()): the same ranges as
+  // ray_m() per step, with a person's rays cast only where that person can be.
+  ray_m_ = walls_m_;
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    const EllipseFrame& f = frames_[i];
+    for (int step = spans_[i].first; step <= spans_[i].second; ++step) {
+      const auto s = static_cast<std::size_t>(step);
+      ray_m_[s] = std::min(ray_m_[s], ray_ellipse(step_dirs_[s].first, step_dirs_[s].second, f));
+    }
+  }
+  const std::size_t n = std::min(ranges_by_step.size(), ray_m_.size());
+  if (config_.range_noise_scale > 0.0) {
+    // The draws first (one engine output gives two, in step order), then the arithmetic over
+    // all steps at once: σ = scale × the datasheet accuracy, ±10 mm below 1 m, 1 % beyond.
+    const NormalTable& table = NormalTable::get();
+    for (std::size_t s = 0; s < n; ++s) {
+      if (!std::isfinite(ray_m_[s])) {
+        noise_[s] = 0.0F;
+        continue;
+      }
       if (!have_spare_) {
-        NormalTable::get().draw2(noise_rng_, next_, spare_);
+        table.draw2(noise_rng_, next_, spare_);
       } else {
         next_ = spare_;
       }
       have_spare_ = !have_spare_;
-      r_m += config_.range_noise_scale * accuracy_m * static_cast<double>(next_);
+      noise_[s] = next_;
     }
-    ranges_by_step[s] = to_report_mm(r_m);
+    const double scale = config_.range_noise_scale;
+    for (std::size_t s = 0; s < n; ++s) {
+      const double r_m = ray_m_[s];
+      const double accuracy_m = 0.010 * std::max(r_m, 1.0);
+      ray_m_[s] = r_m + scale * accuracy_m * static_cast<double>(noise_[s]);
+    }
   }
+  for (std::size_t s = 0; s < n; ++s) ranges_by_step[s] = to_report_mm(ray_m_[s]);
+  for (std::size_t s = n; s < ranges_by_step.size(); ++s)  // beyond the sensor's steps
+    ranges_by_step[s] = to_report_mm(range_m(urg04lx_step_to_rad(static_cast<int>(s))));
 }
 
 // ----- UrgEmulator --------------------------------------------------------------------------

@@ -10,7 +10,7 @@ eyecontact_test(test_runtime_threaded
 # libopencv_dnn and a lock-order inversion in libgdal (with those suppressed it reports nothing).
 eyecontact_test(test_runtime_fdm
   SOURCES test_robot_rig.cpp
-  DEPENDS eyecontact::runtime)
+  DEPENDS eyecontact::runtime opencv_imgcodecs)
 # Its own binary: it replaces the global operator new.
 eyecontact_test(test_no_alloc
   SOURCES test_no_alloc.cpp

@@ -12,5 +12,13 @@ eyecontact_test(test_vision
     ${CMAKE_CURRENT_SOURCE_DIR}/test_forehead_gaze.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_model_paths.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_vision_recall.cpp
-  DEPENDS eyecontact::vision
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_media.cpp
+  DEPENDS eyecontact::vision opencv_imgcodecs opencv_videoio
   TIMEOUT 300)
+# A media plugin with another ABI number, which test_media's loader test must refuse.
+add_library(test_media_wrong_abi MODULE ${CMAKE_CURRENT_SOURCE_DIR}/wrong_abi_media.cpp)
+target_link_libraries(test_media_wrong_abi PRIVATE eyecontact_options opencv_core)
+target_include_directories(test_media_wrong_abi PRIVATE ${PROJECT_SOURCE_DIR}/include)
+add_dependencies(test_vision test_media_wrong_abi)
+target_compile_definitions(test_vision PRIVATE
+  EYECONTACT_WRONG_ABI_PLUGIN="$<TARGET_FILE:test_media_wrong_abi>")

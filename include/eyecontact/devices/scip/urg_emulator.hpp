@@ -84,10 +84,18 @@ class RoomScene final : public RangeSource {
  private:
   std::uint16_t to_report_mm(double r_m) const;
   double ray_m(double dir_x, double dir_y) const;  // range_m along a unit direction
+  double walls_m(double dir_x, double dir_y) const;  // the room's walls alone
+  void set_frames();  // frames_ and spans_ from config_.ellipses
 
   RoomSceneConfig config_;
   std::vector<EllipseFrame> frames_;  // config_.ellipses as rays meet them
+  // The steps each ellipse can meet (from its bounding circle, a step's margin either side):
+  // fill() casts only those rays against it. All steps when the laser is inside the circle.
+  std::vector<std::pair<int, int>> spans_;
   std::array<std::pair<double, double>, kUrg04lxStepCount> step_dirs_{};  // cos, sin per step
+  std::array<double, kUrg04lxStepCount> walls_m_{};  // the walls' range per step (they stay put)
+  std::array<double, kUrg04lxStepCount> ray_m_{};    // fill()'s rays
+  std::array<float, kUrg04lxStepCount> noise_{};     // fill()'s draws, in σ
   Xoshiro256 noise_rng_;  // range noise: two draws of the normal table per engine output
   float next_ = 0.0F, spare_ = 0.0F;
   bool have_spare_ = false;

@@ -122,6 +122,35 @@ TEST(ScipReplyEncoder, FullScanIs2137BytesWithA7LineLayout) {
   EXPECT_EQ(seen[0].lines[32].size(), 62u);
 }
 
+// append_scan_reply writes a scan's data lines in place; DataLineWriter, a character at a time,
+// is the plain statement of A7's layout: both give the same bytes for every count and width.
+TEST(ScipReplyEncoder, ScanDataLinesAreWhatTheLineWriterWrites) {
+  std::uint32_t state = 7;
+  for (int width : {2, 3}) {
+    for (std::size_t n : {0u, 1u, 21u, 22u, 64u, 100u, 341u, 682u, 769u}) {
+      std::vector<std::uint16_t> v(n);
+      for (auto& x : v) x = static_cast<std::uint16_t>((state = state * 1103515245u + 12345u) >> 16);
+      std::string fast = "prefix";
+      append_scan_reply(fast, "MD0044072501000", kStatusScanData, 4321, v, width);
+      std::string plain = "prefix";
+      append_echo(plain, "MD0044072501000");
+      append_status(plain, kStatusScanData);
+      char ts[4];
+      encode(4321, 4, ts);
+      append_data_line(plain, std::string_view(ts, 4));
+      DataLineWriter w(plain);
+      char buf[4];
+      for (std::uint16_t x : v) {
+        encode(x, width, buf);
+        w.put(std::string_view(buf, static_cast<std::size_t>(width)));
+      }
+      w.finish();
+      plain += '\n';
+      EXPECT_EQ(fast, plain) << "width " << width << ", " << n << " values";
+    }
+  }
+}
+
 TEST(ScipReplyParser, A9SessionDecodes) {
   ReplyParser p;
   std::vector<LaserScan> scans;

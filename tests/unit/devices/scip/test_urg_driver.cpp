@@ -549,6 +549,43 @@ TEST(RoomScene, RangeNoiseFollowsTheDatasheetAccuracyAndIsSeeded) {
   EXPECT_EQ(near_wall.step_range_mm(kUrg04lxFrontStep), 700);
 }
 
+// fill() casts a person's rays only over the steps that person's bounding circle covers: its
+// ranges must be exactly the per-step ray casts (step_range_mm), for people near and far, beside,
+// behind and around the laser, overlapping each other, in every direction.
+TEST(RoomScene, FillCastsExactlyTheRaysOfEveryStep) {
+  RoomSceneConfig c;
+  c.width_m = 6.0;
+  c.depth_m = 7.0;
+  c.laser_to_back_wall_m = 3.0;  // room behind the laser too
+  RoomScene scene(c);
+  std::vector<std::uint16_t> ranges(kUrg04lxStepCount);
+  std::uint64_t state = 11;
+  auto uniform = [&state](double lo, double hi) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  int hit_steps = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<SceneEllipse> people;
+    const int n = 1 + trial % 4;
+    for (int i = 0; i < n; ++i) {
+      const double d = trial % 10 == 0 && i == 0 ? uniform(0.0, 0.3) : uniform(0.3, 2.8);
+      const double phi = uniform(-kPi, kPi);
+      people.push_back(SceneEllipse{d * std::cos(phi), d * std::sin(phi), uniform(-kPi, kPi),
+                                    uniform(0.05, 0.4), uniform(0.05, 0.3)});
+    }
+    scene.set_ellipses(people);
+    scene.fill(ranges, Nanos{0});
+    RoomScene walls(c);  // the room alone, to count the steps a person changes
+    for (int step = 0; step < kUrg04lxStepCount; ++step) {
+      ASSERT_EQ(ranges[static_cast<std::size_t>(step)], scene.step_range_mm(step))
+          << "trial " << trial << " step " << step;
+      hit_steps += scene.step_range_mm(step) != walls.step_range_mm(step);
+    }
+  }
+  EXPECT_GT(hit_steps, 300 * 20);  // the people were in view on many steps
+}
+
 TEST(RoomScene, SetEllipsesMovesThePeople) {
   RoomSceneConfig c;
   RoomScene scene(c);
