@@ -207,7 +207,18 @@ void RoomScene::fill(std::span<std::uint16_t> ranges_by_step, Nanos /*scan_start
     // The draws first (one engine output gives two, in step order), then the arithmetic over
     // all steps at once: σ = scale × the datasheet accuracy, ±10 mm below 1 m, 1 % beyond.
     const NormalTable& table = NormalTable::get();
-    for (std::size_t s = 0; s < n; ++s) {
+    const bool all_finite =
+        std::all_of(ray_m_.begin(), ray_m_.begin() + static_cast<std::ptrdiff_t>(n),
+                    [](double r) { return std::isfinite(r); });
+    std::size_t s = 0;
+    if (all_finite) {  // a closed room: every ray ends; the same draws, two at a time
+      if (have_spare_ && s < n) {
+        noise_[s++] = spare_;
+        have_spare_ = false;
+      }
+      for (; s + 1 < n; s += 2) table.draw2(noise_rng_, noise_[s], noise_[s + 1]);
+    }
+    for (; s < n; ++s) {
       if (!std::isfinite(ray_m_[s])) {
         noise_[s] = 0.0F;
         continue;
@@ -221,10 +232,10 @@ void RoomScene::fill(std::span<std::uint16_t> ranges_by_step, Nanos /*scan_start
       noise_[s] = next_;
     }
     const double scale = config_.range_noise_scale;
-    for (std::size_t s = 0; s < n; ++s) {
-      const double r_m = ray_m_[s];
+    for (std::size_t k = 0; k < n; ++k) {
+      const double r_m = ray_m_[k];
       const double accuracy_m = 0.010 * std::max(r_m, 1.0);
-      ray_m_[s] = r_m + scale * accuracy_m * static_cast<double>(noise_[s]);
+      ray_m_[k] = r_m + scale * accuracy_m * static_cast<double>(noise_[k]);
     }
   }
   for (std::size_t s = 0; s < n; ++s) ranges_by_step[s] = to_report_mm(ray_m_[s]);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <string>
@@ -66,6 +67,46 @@ TEST(Record, NumbersAreCompactAndNegativeZeroIsZero) {
   EXPECT_NE(line.find("\"a\":2,"), std::string::npos) << line;
   EXPECT_NE(line.find("\"b\":0,"), std::string::npos) << line;
   EXPECT_NE(line.find("\"c\":1.25}"), std::string::npos) << line;
+}
+
+// Numbers take an integer path when their rounding is unambiguous, fmt's otherwise: every value
+// reads exactly as fmt's "{:.Nf}" with the trailing zeros trimmed (the one format of the logs).
+TEST(Record, NumbersReadAsFmtWritesThem) {
+  auto reference = [](double v, int decimals) {
+    std::string s = fmt::format("{:.{}f}", v, decimals);
+    if (s.find('.') != std::string::npos) {
+      while (s.back() == '0') s.pop_back();
+      if (s.back() == '.') s.pop_back();
+    }
+    return s == "-0" ? std::string("0") : s;
+  };
+  auto written = [](double v, int decimals) {
+    Record r(0.0, "n");
+    r.field("v", v, decimals);
+    std::string line(r.line());
+    const auto at = line.find("\"v\":") + 4;
+    return line.substr(at, line.size() - at - 2);  // up to "}\n"
+  };
+  std::uint64_t state = 5;
+  auto next = [&state] {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return state;
+  };
+  int checked = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const int decimals = static_cast<int>(next() % 8);
+    const double magnitude = std::pow(10.0, static_cast<double>(next() % 14) - 6.0);
+    double v = (static_cast<double>(next() >> 11) / 9007199254740992.0 - 0.5) * magnitude;
+    if (i % 7 == 0) v = std::round(v * 1000.0) / 1000.0;  // short decimals, ties (x.xxx5) too
+    if (i % 11 == 0) v = (static_cast<double>(next() % 2001) - 1000.0) / 1000.0 + 0.0005;
+    ASSERT_EQ(written(v, decimals), reference(v, decimals)) << fmt::format("{:.17g}", v);
+    ++checked;
+  }
+  for (double v : {0.0, -0.0, 0.5, -0.5, 1.5, 2.5, 0.0005, -0.0005, 1e12, -1e12, 123456.789})
+    for (int d = 0; d <= 9; ++d) EXPECT_EQ(written(v, d), reference(v, d)) << v << " " << d;
+  EXPECT_EQ(checked, 200000);
 }
 
 TEST(Record, OverflowIsFlaggedNotTruncatedSilently) {
