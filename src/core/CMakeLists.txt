@@ -16,6 +16,6 @@ configure_file(version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 eyecontact_module(core
   SOURCES
     clock.cpp config.cpp doorbell.cpp logging.cpp record.cpp record_writer.cpp service_network.cpp
-    sha256.cpp random.cpp
+    sha256.cpp random.cpp fixed_format.cpp
     ${EMBED_OUT} ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   DEPENDS Eigen3::Eigen Boost::headers spdlog::spdlog fmt::fmt yaml-cpp Threads::Threads)

@@ -1,5 +1,7 @@
 #include "eyecontact/core/record.hpp"
 
+#include "eyecontact/core/fixed_format.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -77,65 +79,14 @@ void Record::put_key(std::string_view key) {
   put(':');
 }
 
-namespace {
-
-constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
-
-// `v` with `decimals` (0..9) decimals, trailing zeros trimmed, "-0" as "0": what fmt's "{:.Nf}"
-// then the trim give, by integer arithmetic, when the rounding is unambiguous — the scaled value
-// below 2^40 (its rounding error under 2^-12) and its fraction not within 10^-3 of one half.
-// Returns the length written, 0 when the caller must use fmt.
-std::size_t fixed_fast(double v, int decimals, char* out) {
-  if (decimals < 0 || decimals > 9) return 0;
-  const double scaled = v * kPow10[decimals];
-  if (!(std::fabs(scaled) < 1099511627776.0)) return 0;  // 2^40
-  const double r = std::nearbyint(scaled);
-  if (std::fabs(std::fabs(scaled - r) - 0.5) < 1e-3) return 0;
-  auto n = static_cast<std::int64_t>(r);
-  std::size_t len = 0;
-  if (n == 0) {
-    out[len++] = '0';
-    return len;
-  }
-  if (n < 0) {
-    out[len++] = '-';
-    n = -n;
-  }
-  char digits[24];
-  int count = 0;
-  for (std::int64_t m = n; m > 0; m /= 10) digits[count++] = static_cast<char>('0' + m % 10);
-  while (count <= decimals) digits[count++] = '0';  // a leading "0." for |v| < 1
-  int first_kept = 0;  // trailing zeros of the fraction are dropped
-  while (first_kept < decimals && digits[first_kept] == '0') ++first_kept;
-  for (int i = count - 1; i >= decimals; --i) out[len++] = digits[i];
-  if (first_kept < decimals) {
-    out[len++] = '.';
-    for (int i = decimals - 1; i >= first_kept; --i) out[len++] = digits[i];
-  }
-  return len;
-}
-
-}  // namespace
-
 void Record::put_double(double v, int decimals) {
   if (!std::isfinite(v)) {
     put("null");
     return;
   }
+  // Trailing zeros trimmed ("1.5000" -> "1.5", "2.0000" -> "2") to keep lines short.
   char tmp[64];
-  if (const std::size_t n = fixed_fast(v, decimals, tmp); n > 0) {
-    put(std::string_view(tmp, n));
-    return;
-  }
-  auto r = fmt::format_to_n(tmp, sizeof tmp, "{:.{}f}", v, decimals);
-  std::string_view s(tmp, std::min<std::size_t>(r.size, sizeof tmp));
-  // Trim trailing zeros ("1.5000" -> "1.5", "2.0000" -> "2") to keep lines short.
-  if (s.find('.') != std::string_view::npos) {
-    while (!s.empty() && s.back() == '0') s.remove_suffix(1);
-    if (!s.empty() && s.back() == '.') s.remove_suffix(1);
-  }
-  if (s == "-0") s = "0";
-  put(s);
+  put(std::string_view(tmp, format_fixed(v, decimals, tmp, sizeof tmp, /*trim=*/true)));
 }
 
 Record& Record::field(std::string_view key, double value, int decimals) {

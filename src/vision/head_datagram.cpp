@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "eyecontact/core/fixed_format.hpp"
+
 namespace eyecontact::vision {
 
 std::string_view to_string(DatagramError e) {
@@ -127,10 +129,23 @@ DatagramError parse_head_datagram(std::span<const char> bytes, HeadDatagram& out
 }
 
 std::string encode_head_datagram(const HeadDatagram& d) {
-  return fmt::format("ECHEAD 1 {} {} {} {:.4f} {:.4f} {:.4f} {:.3f} {:.3f} {:.3f} {:.3f}\n", d.seq,
-                     d.frame == HeadFrameId::kRoom ? "room" : "camera", d.visible ? 1 : 0, d.x_m,
-                     d.y_m, d.z_m, rad_to_deg(d.yaw_rad), rad_to_deg(d.pitch_rad),
-                     rad_to_deg(d.roll_rad), d.confidence);
+  // "ECHEAD 1 seq frame visible x y z (.4f, m) yaw pitch roll (.3f, deg) confidence (.3f)\n"
+  std::string out = fmt::format("ECHEAD 1 {} {} {}", d.seq,
+                                d.frame == HeadFrameId::kRoom ? "room" : "camera",
+                                d.visible ? 1 : 0);
+  const auto add = [&out](double v, int decimals) {
+    out += ' ';
+    append_fixed(out, v, decimals, /*trim=*/false);
+  };
+  add(d.x_m, 4);
+  add(d.y_m, 4);
+  add(d.z_m, 4);
+  add(rad_to_deg(d.yaw_rad), 3);
+  add(rad_to_deg(d.pitch_rad), 3);
+  add(rad_to_deg(d.roll_rad), 3);
+  add(d.confidence, 3);
+  out += '\n';
+  return out;
 }
 
 bool HeadDatagramReceiver::on_datagram(std::span<const char> bytes, Nanos received,

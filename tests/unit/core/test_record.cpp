@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "eyecontact/core/fixed_format.hpp"
 #include "eyecontact/core/record.hpp"
 
 namespace eyecontact {
@@ -107,6 +108,39 @@ TEST(Record, NumbersReadAsFmtWritesThem) {
   for (double v : {0.0, -0.0, 0.5, -0.5, 1.5, 2.5, 0.0005, -0.0005, 1e12, -1e12, 123456.789})
     for (int d = 0; d <= 9; ++d) EXPECT_EQ(written(v, d), reference(v, d)) << v << " " << d;
   EXPECT_EQ(checked, 200000);
+}
+
+// The head datagram's numbers: format_fixed untrimmed is fmt's "{:.Nf}" itself, the sign of a
+// negative that rounds to zero and non-finite values included.
+TEST(FixedFormat, UntrimmedIsFmtsFixedNotation) {
+  std::uint64_t state = 9;
+  auto next = [&state] {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return state;
+  };
+  char out[64];
+  for (int i = 0; i < 200000; ++i) {
+    const int decimals = static_cast<int>(next() % 10);
+    const double magnitude = std::pow(10.0, static_cast<double>(next() % 16) - 7.0);
+    double v = (static_cast<double>(next() >> 11) / 9007199254740992.0 - 0.5) * magnitude;
+    if (i % 5 == 0) v = std::round(v * 10000.0) / 10000.0 + (i % 10 == 0 ? 0.00005 : 0.0);
+    const std::string expected = fmt::format("{:.{}f}", v, decimals);
+    ASSERT_EQ(std::string(out, format_fixed(v, decimals, out, sizeof out, false)), expected)
+        << fmt::format("{:.17g}", v) << " with " << decimals;
+  }
+  for (double v : {-0.0, -0.00001, 0.00001, std::nan(""), HUGE_VAL, -HUGE_VAL, 1e300, -123.45675})
+    for (int d = 0; d <= 9; ++d) {
+      std::string appended = "x";
+      append_fixed(appended, v, d, false);
+      EXPECT_EQ(appended, "x" + fmt::format("{:.{}f}", v, d));
+      if (std::fabs(v) < 1e20) {
+        EXPECT_EQ(std::string(out, format_fixed(v, d, out, sizeof out, false)), appended.substr(1));
+      }
+    }
+  // A text longer than the buffer is cut at its end.
+  EXPECT_EQ(format_fixed(1e300, 2, out, sizeof out, false), sizeof out);
 }
 
 TEST(Record, OverflowIsFlaggedNotTruncatedSilently) {
