@@ -106,6 +106,14 @@ Config effective_config(const DaemonOptions& o, std::string* source_name) {
 
 namespace {
 
+// Whether a session with this config uses OpenCV's camera, window or video code (the media
+// plugin): real cameras (a simulated session's camera is a pose-level model), eyes.avi, a display.
+bool session_needs_media(const Config& cfg, bool simulated) {
+  const bool cameras = !simulated && (cfg.vision.source == HeadInput::kCamera ||
+                                      cfg.vision.fdm.device != "none");
+  return cameras || cfg.output.eyes.record_video || cfg.output.eyes.display != "none";
+}
+
 std::string utc_stamp(Nanos wall, const char* format) {
   const std::time_t secs = static_cast<std::time_t>(wall.count() / 1'000'000'000LL);
   std::tm tm{};
@@ -195,10 +203,7 @@ std::variant<SessionSetup, int> prepare_session(const DaemonOptions& o) {
     std::cout << "config OK: " << source << " (sha256 " << config_sha << ")\n" << effective;
     // A robot config that needs OpenCV's camera, window or video code: say where it comes from
     // (a missing plugin costs the camera and the eye window, which the daemon survives).
-    const bool media = !o.sim && (cfg.vision.source == HeadInput::kCamera ||
-                                  cfg.vision.fdm.device != "none" ||
-                                  cfg.output.eyes.record_video || cfg.output.eyes.display != "none");
-    if (media) {
+    if (session_needs_media(cfg, o.sim)) {
       std::string why;
       if (media::plugin(&why) != nullptr)
         std::cerr << "media plugin: " << media::loaded_path() << "\n";
@@ -300,6 +305,15 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
   // so no pool of TBB workers competes with the 30 Hz loop for the robot PC's cores, the CPU
   // figures are per thread, and ThreadSanitizer sees every hand-off (it cannot see TBB's).
   single_threaded_opencv();
+  // OpenCV's camera, window and video code (the media plugin) is loaded now, before any worker
+  // thread or the loop runs, when this session will use it: a dlopen later, from the camera
+  // thread's first open, holds the dynamic loader's lock for a quarter of a second, and a loop
+  // that meets a not yet bound function then waits for it.
+  if (session_needs_media(cfg, mode.simulated)) {
+    std::string why;
+    if (media::plugin(&why) != nullptr)
+      log->info("media plugin: {}", media::loaded_path());
+  }
 
   // 4. The session clock (the rig's), the PTU brought up (so that session_start can say what it
   // can do), the experiment record.
