@@ -6,6 +6,7 @@
 #include <string>
 
 #include "eyecontact/core/fixed_format.hpp"
+#include "eyecontact/core/random.hpp"
 #include "eyecontact/core/record.hpp"
 
 namespace eyecontact {
@@ -88,13 +89,7 @@ TEST(Record, NumbersReadAsFmtWritesThem) {
     const auto at = line.find("\"v\":") + 4;
     return line.substr(at, line.size() - at - 2);  // up to "}\n"
   };
-  std::uint64_t state = 5;
-  auto next = [&state] {
-    state ^= state << 13;
-    state ^= state >> 7;
-    state ^= state << 17;
-    return state;
-  };
+  Xoshiro256 next(5);
   int checked = 0;
   for (int i = 0; i < 200000; ++i) {
     const int decimals = static_cast<int>(next() % 8);
@@ -113,13 +108,7 @@ TEST(Record, NumbersReadAsFmtWritesThem) {
 // The head datagram's numbers: format_fixed untrimmed is fmt's "{:.Nf}" itself, the sign of a
 // negative that rounds to zero and non-finite values included.
 TEST(FixedFormat, UntrimmedIsFmtsFixedNotation) {
-  std::uint64_t state = 9;
-  auto next = [&state] {
-    state ^= state << 13;
-    state ^= state >> 7;
-    state ^= state << 17;
-    return state;
-  };
+  Xoshiro256 next(9);
   char out[64];
   for (int i = 0; i < 200000; ++i) {
     const int decimals = static_cast<int>(next() % 10);
