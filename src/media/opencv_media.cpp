@@ -1,6 +1,11 @@
 // The media plugin (include/eyecontact/media/media.hpp): OpenCV's videoio, imgcodecs and highgui
 // behind the Plugin table. Built as the module eyecontact-media.so; it links OpenCV only (no
 // project library, so it shares no globals with the program that loads it).
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -38,6 +43,12 @@ class OpenCvReader final : public VideoReader {
     });
   }
   bool open_file(const std::string& path, bool sequence) override {
+    // A missing file would make CAP_ANY ask every backend in turn (GStreamer, FFmpeg, the image
+    // sequence reader, gphoto2's USB scan): one answer instead.
+    if (!sequence && ::access(path.c_str(), R_OK) != 0) {
+      error_ = path + ": " + std::strerror(errno);
+      return false;
+    }
     return guarded([&] {
       return cap_.open(path, sequence ? cv::CAP_IMAGES : cv::CAP_ANY) && cap_.isOpened();
     });

@@ -116,6 +116,8 @@ TEST(MediaPlugin, RecordsAnMjpegVideoOpenCvPlaysBackAndPlaysIt) {
   reader->release();
   EXPECT_FALSE(reader->is_open());
   EXPECT_FALSE(reader->open_file(dir.path() + "/missing.avi", false));
+  EXPECT_NE(reader->last_error().find("missing.avi: No such file"), std::string::npos)
+      << reader->last_error();
   EXPECT_EQ(p->open_mjpeg(dir.path() + "/no/such/folder.avi", 30.0, 160, 120), nullptr);
 }
 
