@@ -40,6 +40,12 @@ logging:                  # the operator log (stderr / journal, and operator.log
                           # --log-level, override this.
   to_file: true           # also write operator.log into the session folder
 
+console:                  # the operator console in a browser (docs/console.md)
+  bind: none              # none (off), PORT (on 127.0.0.1) or ADDRESS:PORT (IPv4; 0.0.0.0 for
+                          # every interface); PORT 0 takes any free port. The URL with its
+                          # access token goes to stderr and <session>/console.url.
+                          # --console overrides this.
+
 frames:                   # device poses in the room frame: x forward from the laser, y left,
                           # yaw counter-clockwise from x (core/geometry.hpp)
   laser:     {x_m: 0.0, y_m: 0.0, yaw_deg: 0}        # URG-04LX scan centre

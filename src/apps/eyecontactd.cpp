@@ -48,6 +48,7 @@ Examples:
   eyecontactd --config my.yaml --check-config       validate a config and print the result
   eyecontactd --ptu-port none --camera none         a robot session with the laser only
   eyecontactd --head-udp 5005 --laser-port /dev/ttyACM0   head poses from another tracker
+  eyecontactd --sim --console 8080                  watch it in a browser (URL on stderr)
   eyecontactd --sim --sim-fault laser:unplug@70+2 --sim-fault ptu:silence@80+3
                                                     rehearse device faults in simulation
 
@@ -141,6 +142,21 @@ int main(int argc, char** argv) {
       ->excludes(sim)
       ->excludes(camera_opt);
 
+  std::string console;
+  app.add_option("--console", console,
+                 "serve the operator console on [ADDR:]PORT (console.bind; 127.0.0.1 unless "
+                 "ADDR is given; PORT 0: any free port); its URL with the access token goes to "
+                 "stderr and <session>/console.url")
+      ->check(CLI::Validator(
+          [](const std::string& s) {
+            if (s == "none") return std::string{};
+            return eyecontact::parse_console_bind(s) ? std::string{}
+                                                     : eyecontact::check_console_bind(s);
+          },
+          ""))
+      ->type_name("[ADDR:]PORT")
+      ->excludes(fast);
+
   if (const int code = eyecontact::apps::parse_command_line(app, argc, argv); code >= 0)
     return code;
 
@@ -157,6 +173,7 @@ int main(int argc, char** argv) {
   if (app.count("--ptu-port")) o.ptu_port = ptu_port;
   if (app.count("--camera")) o.camera = camera;
   if (app.count("--head-udp")) o.head_udp_port = head_udp;
+  if (app.count("--console")) o.console = console;
 
   try {
     return eyecontact::apps::run_daemon(o, sim_faults);

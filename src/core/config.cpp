@@ -171,6 +171,28 @@ std::string check_ipv4(std::string_view s) {
 
 }  // namespace
 
+std::optional<ConsoleBind> parse_console_bind(std::string_view s) {
+  ConsoleBind b;
+  std::string_view port = s;
+  if (const std::size_t colon = s.rfind(':'); colon != std::string_view::npos) {
+    const std::string_view address = s.substr(0, colon);
+    if (!check_ipv4(address).empty()) return std::nullopt;
+    b.address = std::string(address);
+    port = s.substr(colon + 1);
+  }
+  if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != port.npos)
+    return std::nullopt;
+  b.port = std::stoi(std::string(port));
+  if (b.port > 65535) return std::nullopt;
+  return b;
+}
+
+std::string check_console_bind(std::string_view s) {
+  if (s == "none" || parse_console_bind(s)) return {};
+  return "allowed: none, PORT or ADDRESS:PORT (an IPv4 address, PORT 0-65535; 0 = any free "
+         "port), such as 8080 or 0.0.0.0:8080";
+}
+
 bool camera_head_configured(const Config& c) {
   return c.vision.source == HeadInput::kCamera && c.vision.camera.device != "none";
 }
@@ -270,6 +292,11 @@ void describe(V& v, Config& c) {
            "(\"info,laser=debug\"); SPDLOG_LEVEL and --log-level override",
            check_log_levels);
     v.boolean("to_file", c.logging.to_file, "also write operator.log into the session folder");
+  });
+  v.section("console", "the operator console in a browser (docs/console.md)", [&] {
+    v.text("bind", c.console.bind,
+           "none (off), PORT (127.0.0.1:PORT) or ADDRESS:PORT; --console overrides",
+           check_console_bind);
   });
   v.section("frames", "device poses in the room frame (x forward from the laser, y left)", [&] {
     pose2(v, "laser", c.frames.laser, "URG-04LX scan centre");

@@ -193,6 +193,7 @@ void RecordWriter::run() {
       pending = false;
       progress = true;
       written_.fetch_add(1, std::memory_order_relaxed);
+      if (tap_ != nullptr) tap_->try_push(slot.record);
     }
     if (!pending) announce_losses();
     sync_if_due(options_.fsync_interval.count() == 0);

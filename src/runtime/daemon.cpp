@@ -6,8 +6,15 @@
 #include <iostream>
 #include <mutex>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 #include <opencv2/core/utility.hpp>
+
+#include "eyecontact/console/server.hpp"
+#include "eyecontact/console/snapshot.hpp"
+#include "eyecontact/runtime/console_feed.hpp"
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/embedded_configs.hpp"
@@ -82,6 +89,7 @@ Config effective_config(const DaemonOptions& o, std::string* source_name) {
   if (o.head_udp_port)
     check("--head-udp", "vision.udp.port", std::to_string(*o.head_udp_port),
           *o.head_udp_port < 1 || *o.head_udp_port > 65535 ? "allowed: 1-65535" : "");
+  if (o.console) check("--console", "console.bind", *o.console, check_console_bind(*o.console));
   if (o.camera && o.head_udp_port)
     check("--camera", "vision.source", *o.camera, "give --camera or --head-udp, not both");
   if (!issues.empty()) throw ConfigError(std::move(issues));
@@ -95,6 +103,7 @@ Config effective_config(const DaemonOptions& o, std::string* source_name) {
       c.vision.camera.device = *o.camera;
     }
   }
+  if (o.console) c.console.bind = *o.console;
   if (o.head_udp_port) {
     c.vision.source = HeadInput::kUdp;
     c.vision.udp.port = *o.head_udp_port;
@@ -156,6 +165,15 @@ void add_ptu_fields(Record& r, const ptu::PtuDriver* driver) {
     r.field("reachable", m.reachable).end_object();
   }
   r.end_object().end_object();
+}
+
+// <session>/console.url: one line, the page's URL with its token; only the owner may read it.
+bool write_console_url(const fs::path& path, const std::string& url) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) return false;
+  const std::string line = url + "\n";
+  const bool ok = ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
+  return ::close(fd) == 0 && ok;
 }
 
 }  // namespace
@@ -293,6 +311,45 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
   SteadyClock steady;  // speech and the eyes pace themselves in real time
   rig.bring_up_ptu(kPtuBringUpBudget);
   const Nanos origin = session_clock.now();
+  // The operator console (docs/console.md): bound now, so that a port in use refuses the
+  // session before anything is recorded; served once the threads run. Not in lockstep: a fast
+  // session is over before anyone could look.
+  std::unique_ptr<ConsoleLink> console_link;
+  std::unique_ptr<LiveConsoleFeed> console_feed;
+  std::unique_ptr<console::ConsoleServer> console_server;
+  if (cfg.console.bind != "none" && mode.lockstep) {
+    log->warn("console.bind {}: the console does not run in a fast (lockstep) session",
+              cfg.console.bind);
+  } else if (cfg.console.bind != "none") {
+    const std::optional<ConsoleBind> bind = parse_console_bind(cfg.console.bind);
+    try {
+      console_link = std::make_unique<ConsoleLink>();
+      console_feed = std::make_unique<LiveConsoleFeed>(
+          *console_link, nullptr, LaserGeometry::from(BodyTrackerParams::from_config(cfg)),
+          console::scene_json(console::scene_from_config(cfg, mode.simulated, session_id,
+                                                         std::string(to_string(cfg.session.condition)))));
+      console::ConsoleServerOptions co;
+      co.address = bind->address;
+      co.port = bind->port;
+      console_server = std::make_unique<console::ConsoleServer>(
+          co, console::ConsoleApi(console::random_token(), /*replay=*/false), *console_feed,
+          console::console_page(), steady);
+    } catch (const std::exception& e) {
+      log->critical("console.bind {}: {}", cfg.console.bind, e.what());
+      logging::shutdown();
+      std::cerr << "eyecontactd: console.bind " << cfg.console.bind << ": " << e.what() << "\n";
+      return kExitCantCreate;
+    }
+    const std::string url = console_server->url();
+    if (!write_console_url(folder / "console.url", url)) {
+      std::cerr << "eyecontactd: cannot write " << (folder / "console.url").string() << "\n";
+      logging::shutdown();
+      return kExitCantCreate;
+    }
+    std::cerr << "eyecontactd: console: " << url << "\n";
+    log->info("console on http://{}:{}/ (the URL with its token is in {})", bind->address,
+              console_server->port(), (folder / "console.url").string());
+  }
   std::unique_ptr<RecordWriter> records;
   try {
     records = std::make_unique<RecordWriter>(
@@ -310,6 +367,7 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
     logging::shutdown();
     return kExitCantCreate;
   }
+  if (console_link) records->tap(&console_link->records);
   records->start();
 
   SessionInfo info;
@@ -399,7 +457,12 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
     eyes->start();
   }
   rig.attach(pipeline.channels(), records.get(), origin);  // the FDM or the virtual participant
+  if (console_feed) {
+    pipeline.channels().console_scans = true;
+    console_feed->scans(&pipeline.channels().scans_to_console);
+  }
   if (!mode.lockstep) pipeline.start_threads();
+  if (console_server) console_server->start();
   log->info("session {} ({}, {}{}), folder {}", session_id, to_string(info.condition),
             mode.simulated ? "simulation" : "robot", mode.lockstep ? ", fast lockstep" : "",
             folder.string());
@@ -437,6 +500,7 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
   }
   SystemdNotifier notifier;
   DaemonTick body(session, pipeline, loop, notifier, *records, mode.lockstep);
+  body.console(console_link.get());
   notifier.ready();
   int exit_code = kExitOk;
   std::string reason = "duration";
@@ -449,6 +513,7 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
     exit_code = kExitSoftware;
   }
   notifier.stopping();
+  if (console_server) console_server->stop();  // nobody takes the console's hand-offs after this
   records->flush();  // batched (lockstep): the loop's records on disk before the shutdown's steps
   const Nanos end = session_clock.now();
   rig.end_faults();  // simulated devices come back before the shutdown

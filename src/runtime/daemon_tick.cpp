@@ -25,6 +25,12 @@ void DaemonTick::write(Nanos now) {
     last_stats_ = now;
     write_loop_stats(now);
   }
+  if (console_ != nullptr) {
+    const LoopStats& s = loop_.stats();
+    if (s.ticks % kP99Ticks == 0) p99_ms_ = s.period.quantile_ms(0.99);
+    fill_console_snapshot(snapshot_, session_, s, p99_ms_, records_.stats().lost(), now);
+    console_->snapshots.publish(snapshot_);
+  }
 }
 
 void DaemonTick::write_loop_stats(Nanos now) {

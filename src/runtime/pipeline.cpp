@@ -38,6 +38,7 @@ void Channels::release_sides() {
   gaze.release_sides();
   speech_heard.release_sides();
   eyes_shown.release_sides();
+  scans_to_console.release_sides();
 }
 
 namespace {
@@ -57,6 +58,7 @@ class LaserCaptureStage final : public Stage {
     if (!src_) return 0;
     if (!src_->read(scan_, wait_)) return 0;
     ch_.scans.try_push(scan_);
+    if (ch_.console_scans) ch_.scans_to_console.publish(scan_);
     ch_.particle_filter_bell.ring();
     return 1;
   }

@@ -37,7 +37,17 @@ void Session::update(Nanos now) {
   // 1 ms of tolerance: 1/30 s is not a whole number of nanoseconds, so 600 periods of 33.333333 ms
   // end 200 ns before 20 s; without it a fast session would run one tick too many.
   if (now - origin_ + std::chrono::milliseconds(1) >= info_.duration) done_ = true;
-  if (behaviour_ != nullptr) behaviour_->tick(now, world_, take_operator_override());
+  // The operator's override (a signal or the console), recorded with its source before the FSM
+  // acts on it: the same record whichever way it came.
+  const OperatorRequest op = take_operator_request();
+  if (op.op != OperatorOverride::kNone) {
+    Record r(t(now), "operator");
+    r.field("action", op.op == OperatorOverride::kAbort ? "abort" : "next")
+        .field("source", to_string(op.source));
+    if (behaviour_ != nullptr) r.field("state", behaviour_->fsm().state());
+    records_.submit(r);
+  }
+  if (behaviour_ != nullptr) behaviour_->tick(now, world_, op.op);
 }
 
 void Session::write(Nanos now) {

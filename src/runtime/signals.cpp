@@ -9,15 +9,19 @@ std::atomic<int> g_signal{0};
 static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
               "the signal handler needs lock-free atomics");
 
-std::atomic<int> g_override{0};  // 0 none, 1 force-next, 2 abort
+// Bits 0-1: 0 none, 1 force-next, 2 abort; bit 2: raised by the console (else a signal).
+std::atomic<int> g_override{0};
+constexpr int kLevelMask = 0x3;
+constexpr int kFromConsole = 0x4;
 
-extern "C" void on_operator_signal(int sig) {
-  const int want = sig == SIGUSR2 ? 2 : 1;
+void raise_level(int want) {
   int cur = g_override.load(std::memory_order_relaxed);
-  while (cur < want &&
+  while ((cur & kLevelMask) < (want & kLevelMask) &&
          !g_override.compare_exchange_weak(cur, want, std::memory_order_relaxed)) {
   }
 }
+
+extern "C" void on_operator_signal(int sig) { raise_level(sig == SIGUSR2 ? 2 : 1); }
 
 extern "C" void on_stop_signal(int sig) {
   g_signal.store(sig, std::memory_order_relaxed);
@@ -45,13 +49,29 @@ void install_stop_signals() {
 
 std::atomic<bool>& stop_flag() { return g_stop; }
 
-OperatorOverride take_operator_override() {
-  switch (g_override.exchange(0, std::memory_order_relaxed)) {
-    case 1: return OperatorOverride::kForceNext;
-    case 2: return OperatorOverride::kAbort;
-    default: return OperatorOverride::kNone;
-  }
+std::string_view to_string(OverrideSource s) {
+  return s == OverrideSource::kConsole ? "console" : "signal";
 }
+
+void raise_operator_override(OperatorOverride op, OverrideSource source) {
+  if (op == OperatorOverride::kNone) return;
+  raise_level((op == OperatorOverride::kAbort ? 2 : 1) |
+              (source == OverrideSource::kConsole ? kFromConsole : 0));
+}
+
+OperatorRequest take_operator_request() {
+  const int v = g_override.exchange(0, std::memory_order_relaxed);
+  OperatorRequest r;
+  r.source = (v & kFromConsole) ? OverrideSource::kConsole : OverrideSource::kSignal;
+  switch (v & kLevelMask) {
+    case 1: r.op = OperatorOverride::kForceNext; break;
+    case 2: r.op = OperatorOverride::kAbort; break;
+    default: break;
+  }
+  return r;
+}
+
+OperatorOverride take_operator_override() { return take_operator_request().op; }
 int stop_signal() { return g_signal.load(std::memory_order_relaxed); }
 void request_stop() { g_stop.store(true, std::memory_order_relaxed); }
 void reset_stop() {

@@ -208,6 +208,8 @@ class EyeContactFsm final : private TransitionObserver {
   // The states stand still for FsmInput::hold.
   bool holding() const { return holding_; }
   const EcContext::Episode& episode() const { return ctx_.episode; }
+  // The running action (ACT, AWARE's BLINK, AWAY), for the operator console.
+  const EcContext::Running& running() const { return ctx_.running; }
 
  private:
   void on_transition(std::string_view from, std::string_view to) override;

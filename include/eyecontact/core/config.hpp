@@ -58,6 +58,11 @@ struct LoggingConfig {
   bool to_file = true;         // operator.log in the session folder
 };
 
+// The operator console (docs/console.md): an HTTP + WebSocket server inside the daemon.
+struct ConsoleConfig {
+  std::string bind = "none";  // none (off), PORT (on 127.0.0.1) or ADDRESS:PORT (IPv4)
+};
+
 // Poses of the devices in the room frame (core/geometry.hpp).
 struct FramesConfig {
   Pose2 laser{0.0, 0.0, 0.0};
@@ -298,6 +303,7 @@ struct Config {
   QueueConfig queues;
   RecordConfig record;
   LoggingConfig logging;
+  ConsoleConfig console;
   FramesConfig frames;
   DevicesConfig devices;
   BodyConfig body;
@@ -338,6 +344,17 @@ std::string check_identifier(std::string_view s);
 // Why `s` cannot be a device port (devices.*.port, eyecontactd --laser-port/--ptu-port), or
 // empty when it can: an absolute device path, none, or tcp:HOST:PORT with PORT in 1–65535.
 std::string check_device_port(std::string_view s);
+
+// console.bind and `--console`: [ADDRESS:]PORT, ADDRESS an IPv4 address (default 127.0.0.1),
+// PORT 0–65535 (0: any free port, the one taken is printed). Nothing when `s` is not such a
+// value (check_console_bind says why); "none" is handled by the caller (the console is off).
+struct ConsoleBind {
+  std::string address = "127.0.0.1";
+  int port = 0;
+};
+std::optional<ConsoleBind> parse_console_bind(std::string_view s);
+// Why `s` cannot be console.bind, or empty when it can (none, PORT or ADDRESS:PORT).
+std::string check_console_bind(std::string_view s);
 
 // Whether the config runs the person camera's head tracker: vision.source camera with a
 // vision.camera.device that is not none.

@@ -30,6 +30,7 @@
 #include "eyecontact/core/mpsc_queue.hpp"
 #include "eyecontact/core/record.hpp"
 #include "eyecontact/core/record_sink.hpp"
+#include "eyecontact/core/spsc_queue.hpp"
 
 namespace eyecontact {
 
@@ -75,6 +76,10 @@ class RecordWriter final : public RecordSink {
   RecordWriter& operator=(const RecordWriter&) = delete;
 
   void start();
+  // Before start(), threaded writer only: every record written is also offered to `tap` (the
+  // operator console's view of the record, console/server.hpp), after its write(); a full tap
+  // drops the copy (counted by the queue), never the record. One consumer thread.
+  void tap(SpscQueue<Record>* tap) { tap_ = tap; }
   // Any thread; lock-free, never blocks (unless wait_when_full), never allocates. False when the
   // record was lost (counted). The record is copied. Batched: takes the batch's mutex and
   // writes the batch when the record does not fit (never allocates either).
@@ -109,6 +114,7 @@ class RecordWriter final : public RecordSink {
   Nanos origin_;
   int fd_ = -1;
   MpscQueue<Slot> queue_;
+  SpscQueue<Record>* tap_ = nullptr;
   Doorbell doorbell_;
   std::thread thread_;
   std::atomic<bool> stopping_{false};

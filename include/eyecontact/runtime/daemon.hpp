@@ -43,6 +43,7 @@ struct DaemonOptions {
   std::optional<std::string> camera;      // --camera: vision.camera.device, vision.source camera;
                                           //   "none": vision.source none (no head input)
   std::optional<int> head_udp_port;       // --head-udp: vision.source udp on vision.udp.port
+  std::optional<std::string> console;     // --console [ADDR:]PORT: console.bind
 };
 
 // Loads the config named by the options (or the embedded one) and applies the flag overrides.

@@ -10,6 +10,7 @@
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/record_writer.hpp"
+#include "eyecontact/runtime/console_feed.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
 #include "eyecontact/runtime/session.hpp"
 #include "eyecontact/runtime/systemd_notify.hpp"
@@ -26,6 +27,8 @@ class DaemonTick final : public TickBody {
   void update(Nanos now) override;
   void write(Nanos now) override;
   bool done() const override { return session_.done(); }
+  // The operator console's hand-off (null: no console): a snapshot published every tick.
+  void console(ConsoleLink* link) { console_ = link; }
 
   static constexpr Nanos kStatsInterval = std::chrono::seconds(10);
 
@@ -41,6 +44,10 @@ class DaemonTick final : public TickBody {
   SteadyClock steady_;  // the watchdog is about real time, whatever the session clock
   Nanos last_stats_;
   std::shared_ptr<spdlog::logger> log_;  // looked up once: the registry takes a mutex
+  ConsoleLink* console_ = nullptr;
+  console::ConsoleSnapshot snapshot_;  // the tick's scratch copy
+  double p99_ms_ = 0.0;                // refreshed every kP99Ticks (it walks the histogram)
+  static constexpr std::uint64_t kP99Ticks = 15;
 };
 
 }  // namespace eyecontact

@@ -53,6 +53,10 @@ struct Channels {
   // What the robot's outputs did, for the people around it (a simulated lab's participant):
   LatestBox<SpeechHeard> speech_heard;     // speaker (lockstep: the loop) -> the simulator
   LatestBox<EyesShown> eyes_shown;         // eye display (lockstep: the loop) -> the simulator
+  // The operator console's view of the laser (console_feed.hpp): the newest scan, published by
+  // laser-capture only when a console runs (set before the threads start).
+  LatestBox<LaserScan> scans_to_console;   // laser-capture -> console
+  bool console_scans = false;
 
   Doorbell particle_filter_bell;  // rung when a scan is queued
   Doorbell srm_bell;              // rung when bodies or heads are queued

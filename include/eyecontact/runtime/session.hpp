@@ -51,6 +51,10 @@ class Session {
   void watch(const std::array<const DeviceHealth*, kWatchedDevices>& health,
              FaultMonitorParams params);
   const FaultMonitor* faults() const { return faults_ ? &*faults_ : nullptr; }
+  const BehaviourShell* behaviour() const { return behaviour_; }
+  // The watched devices' health as the last read() saw it; watched(i): device i is configured.
+  const std::array<HealthSnapshot, kWatchedDevices>& health() const { return snapshots_; }
+  bool watched(std::size_t i) const { return health_[i] != nullptr; }
   void read(Nanos now);
   void update(Nanos now);
   void write(Nanos now);

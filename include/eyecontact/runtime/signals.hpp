@@ -4,6 +4,8 @@
 // is ignored (a vanished socket peer is an error value, not a death).
 
 #include <atomic>
+#include <cstdint>
+#include <string_view>
 
 #include "eyecontact/behaviour/fsm.hpp"
 
@@ -12,8 +14,19 @@ namespace eyecontact {
 // The operator's control interface (issue 6): SIGUSR1 = force the next action (skip the rest of
 // the running action or wait), SIGUSR2 = abort the episode. `systemctl kill -s SIGUSR1
 // eyecontactd` or `kill -USR2 PID`. Installed with the stop signals.
-// The override raised since the last call (abort wins over force-next), then cleared.
+// The operator console (docs/console.md) raises the same override: POST /api/override.
+enum class OverrideSource : std::uint8_t { kSignal, kConsole };
+std::string_view to_string(OverrideSource s);
+struct OperatorRequest {
+  OperatorOverride op = OperatorOverride::kNone;
+  OverrideSource source = OverrideSource::kSignal;
+};
+// The override raised since the last call (abort wins over force-next; of two of one kind the
+// first one's source is kept), then cleared. Lock-free; the loop takes it once a tick.
+OperatorRequest take_operator_request();
 OperatorOverride take_operator_override();
+// What a signal handler does, from any thread (the console's).
+void raise_operator_override(OperatorOverride op, OverrideSource source);
 
 void install_stop_signals();
 // The flag raised by SIGTERM/SIGINT (and by request_stop()).

@@ -1,0 +1,62 @@
+#pragma once
+// The live session's side of the operator console (docs/console.md). The loop fills a
+// ConsoleSnapshot each tick (fill_console_snapshot: copies of fixed-size values, no heap, no
+// lock) and publishes it through a LatestBox; the record writer offers each record it has written
+// to a bounded SPSC queue; the laser-capture thread publishes its newest scan through another
+// LatestBox (Channels::scans_to_console). LiveConsoleFeed, on the console thread, takes the
+// newest of each and makes the JSON the server sends. Nothing of the console can slow the
+// loop: a console that stops taking only lets the boxes overwrite and the queue drop.
+
+#include <memory>
+#include <string>
+
+#include "eyecontact/console/server.hpp"
+#include "eyecontact/console/snapshot.hpp"
+#include "eyecontact/core/latest_box.hpp"
+#include "eyecontact/core/record.hpp"
+#include "eyecontact/core/spsc_queue.hpp"
+#include "eyecontact/runtime/session.hpp"
+#include "eyecontact/runtime/tick_loop.hpp"
+#include "eyecontact/tracking/scan_points.hpp"
+
+namespace eyecontact {
+
+struct ConsoleLink {
+  static constexpr std::size_t kRecordQueue = 512;  // ≈ 5 s of a session's records, 1 MiB
+  ConsoleLink() : records(kRecordQueue) {}
+  LatestBox<console::ConsoleSnapshot> snapshots;  // loop -> console
+  SpscQueue<Record> records;                      // record writer -> console
+};
+
+// The loop's state at `now` into `s` (the tick: no allocation). `p99_ms`: the period's 99th
+// percentile, which the caller refreshes now and then (it walks the histogram).
+void fill_console_snapshot(console::ConsoleSnapshot& s, const Session& session,
+                           const LoopStats& loop, double p99_ms, std::uint64_t records_lost,
+                           Nanos now);
+
+// The scan's points in the room frame, at most ConsolePoints::kMax (every n-th step).
+void scan_to_points(const LaserScan& scan, const LaserGeometry& geometry,
+                    console::ConsolePoints& out);
+
+class LiveConsoleFeed final : public console::ConsoleFeed {
+ public:
+  LiveConsoleFeed(ConsoleLink& link, LatestBox<LaserScan>* scans, const LaserGeometry& geometry,
+                  std::string scene);
+  bool poll(Nanos now, std::string& snapshot, std::vector<std::string>& records) override;
+  const std::string& scene() const override { return scene_; }
+  bool request_override(console::OverrideAction action, std::string* why) override;
+  // The laser's box, once the pipeline exists (before the console thread starts).
+  void scans(LatestBox<LaserScan>* box) { scans_ = box; }
+
+ private:
+  ConsoleLink& link_;
+  LatestBox<LaserScan>* scans_;
+  LaserGeometry geometry_;
+  std::string scene_;
+  console::ConsoleSnapshot snapshot_;
+  console::ConsolePoints points_;
+  std::unique_ptr<LaserScan> scan_ = std::make_unique<LaserScan>();
+  Record record_;
+};
+
+}  // namespace eyecontact

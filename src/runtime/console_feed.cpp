@@ -1,0 +1,102 @@
+#include "eyecontact/runtime/console_feed.hpp"
+
+#include "eyecontact/behaviour/method_table.hpp"
+#include "eyecontact/runtime/behaviour_shell.hpp"
+#include "eyecontact/runtime/signals.hpp"
+
+namespace eyecontact {
+
+void fill_console_snapshot(console::ConsoleSnapshot& s, const Session& session,
+                           const LoopStats& loop, double p99_ms, std::uint64_t records_lost,
+                           Nanos now) {
+  const WorldSnapshot& w = session.world();
+  s.t_s = session.t(now);
+  s.tick = loop.ticks;
+  s.sim = session.info().sim;
+  s.have_situation = w.situation.has_value();
+  if (w.situation) s.situation = *w.situation;
+  s.have_bodies = w.bodies.has_value();
+  if (w.bodies) s.bodies = *w.bodies;
+  s.have_head = w.head.has_value();
+  if (w.head) s.head = *w.head;
+  s.have_ptu = w.ptu.has_value();
+  if (w.ptu) s.ptu = *w.ptu;
+  s.have_gaze = w.gaze.has_value();
+  s.gaze_crossing = w.gaze && w.gaze->crossing;
+  if (const BehaviourShell* b = session.behaviour()) {
+    const EyeContactFsm& fsm = b->fsm();
+    s.fsm_state.set(fsm.state());
+    s.holding = fsm.holding();
+    const EcContext::Running& run = fsm.running();
+    s.action_running = run.active;
+    if (run.active) {
+      s.action.set(to_string(run.action));
+      s.action_seq = run.seq;
+      s.action_since_s = to_seconds(run.start);
+    }
+    const EcContext::Episode& ep = fsm.episode();
+    s.episode_started = ep.started;
+    s.episode_outcome.set(ep.outcome == Outcome::kNone ? std::string_view{} : to_string(ep.outcome));
+  } else {
+    s.fsm_state.set("IDLE");
+  }
+  s.ticks = loop.ticks;
+  s.overruns = loop.overruns;
+  s.missed_ticks = loop.missed_ticks;
+  s.period_mean_ms = loop.period.mean_ms();
+  s.period_max_ms = loop.period.max_ms();
+  s.period_p99_ms = p99_ms;
+  s.cost_mean_ms = loop.cost.mean_ms();
+  s.cost_max_ms = loop.cost.max_ms();
+  s.records_lost = records_lost;
+  const auto& health = session.health();
+  for (std::size_t i = 0; i < s.devices.size() && i < kWatchedDevices; ++i) {
+    console::ConsoleDevice& d = s.devices[i];
+    d.watched = session.watched(i);
+    d.up = health[i].up;
+    d.last_fault = static_cast<std::uint8_t>(health[i].last);
+    d.downs = health[i].downs;
+    d.garbage = health[i].garbage;
+  }
+  s.faults = session.faults() ? session.faults()->faults() : 0;
+}
+
+void scan_to_points(const LaserScan& scan, const LaserGeometry& g, console::ConsolePoints& out) {
+  out.count = 0;
+  const std::size_t n = scan.count;
+  const std::size_t stride = n / console::ConsolePoints::kMax + 1;
+  for (std::size_t i = 0; i < n && out.count < console::ConsolePoints::kMax; i += stride) {
+    const int step = static_cast<int>(scan.first_step + i);
+    if (step < 0 || step >= static_cast<int>(LaserScan::kMaxSteps)) break;
+    const double r = scan.ranges_mm[i] / 1000.0;
+    if (r < g.min_range_m() || r > g.max_range_m()) continue;  // error codes, nothing seen
+    out.x_m[out.count] = static_cast<float>(g.pose().x_m + r * g.dir_x(step));
+    out.y_m[out.count] = static_cast<float>(g.pose().y_m + r * g.dir_y(step));
+    ++out.count;
+  }
+}
+
+LiveConsoleFeed::LiveConsoleFeed(ConsoleLink& link, LatestBox<LaserScan>* scans,
+                                 const LaserGeometry& geometry, std::string scene)
+    : link_(link), scans_(scans), geometry_(geometry), scene_(std::move(scene)) {}
+
+bool LiveConsoleFeed::poll(Nanos, std::string& snapshot, std::vector<std::string>& records) {
+  while (link_.records.try_pop(record_)) {
+    std::string_view line = record_.line();
+    if (!line.empty() && line.back() == '\n') line.remove_suffix(1);
+    records.emplace_back(line);
+  }
+  if (scans_ != nullptr && scans_->take(*scan_)) scan_to_points(*scan_, geometry_, points_);
+  if (!link_.snapshots.take(snapshot_)) return false;
+  snapshot = console::snapshot_json(snapshot_, &points_);
+  return true;
+}
+
+bool LiveConsoleFeed::request_override(console::OverrideAction action, std::string*) {
+  raise_operator_override(action == console::OverrideAction::kAbort ? OperatorOverride::kAbort
+                                                                    : OperatorOverride::kForceNext,
+                          OverrideSource::kConsole);
+  return true;
+}
+
+}  // namespace eyecontact
