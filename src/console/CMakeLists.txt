@@ -10,6 +10,6 @@ add_custom_command(
   COMMENT "Embedding the console's page")
 
 eyecontact_module(console
-  SOURCES http_api.cpp snapshot.cpp server.cpp ${PAGE_OUT}
+  SOURCES http_api.cpp snapshot.cpp server.cpp replay.cpp ${PAGE_OUT}
   DEPENDS eyecontact::core eyecontact::devices eyecontact::tracking nlohmann_json::nlohmann_json
           Boost::headers Threads::Threads)

@@ -67,6 +67,10 @@ class ConsoleServer::Impl {
   net::steady_timer timer_{ioc_};
   std::vector<std::weak_ptr<Connection>> connections_;
   std::vector<std::weak_ptr<WsClient>> ws_;
+  // The session's story so far for a client that connects late: the last kHistory records that
+  // are not one of the frequent types (body, ptu, head, truth, loop_stats).
+  static constexpr std::size_t kHistory = 200;
+  std::deque<Message> history_;
   Message latest_;       // the newest snapshot
   Message latest_image_;
   Message scene_;
@@ -397,8 +401,20 @@ void ConsoleServer::Impl::accept() {
   });
 }
 
+namespace {
+bool frequent_record(const std::string& r) {
+  // Records begin {"t":…,"type":"…" (core/record.hpp); look only at the first bytes.
+  const std::string_view head(r.data(), std::min<std::size_t>(r.size(), 48));
+  for (const std::string_view t : {"\"type\":\"body\"", "\"type\":\"ptu\"", "\"type\":\"head\"",
+                                   "\"type\":\"truth\"", "\"type\":\"loop_stats\""})
+    if (head.find(t) != std::string_view::npos) return true;
+  return false;
+}
+}  // namespace
+
 void ConsoleServer::Impl::greet(WsClient& c) {
   c.send_record(scene_);
+  for (const Message& m : history_) c.send_record(m);
   if (latest_) c.send_snapshot(latest_);
 }
 
@@ -415,6 +431,12 @@ void ConsoleServer::Impl::on_timer() {
   std::erase_if(connections_, [](const std::weak_ptr<Connection>& w) { return w.expired(); });
   for (std::string& r : records_scratch_) {
     const Message m = std::make_shared<const std::string>(std::move(r));
+    if (m->rfind("{\"type\":\"reset\"", 0) == 0) {
+      history_.clear();  // a replay's seek: the story starts again (and so do the clients')
+    } else if (!frequent_record(*m)) {
+      history_.push_back(m);
+      if (history_.size() > kHistory) history_.pop_front();
+    }
     for (const auto& w : ws_)
       if (const auto c = w.lock()) c->send_record(m);
   }

@@ -198,6 +198,7 @@ void BehaviourShell::publish_eyes(Nanos now, const WorldSnapshot& world) {
   e.blink_seq = blink_seq_;
   e.blink_duration_s = blink_duration_s_;
   e.stamp = blink_start_;
+  if (console_eyes_ != nullptr) console_eyes_->publish(e);  // the console draws the same eyes
   if (ports_.eyes != nullptr) {
     ports_.eyes->command(e);
     return;

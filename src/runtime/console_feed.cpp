@@ -76,11 +76,49 @@ void scan_to_points(const LaserScan& scan, const LaserGeometry& g, console::Cons
   }
 }
 
-LiveConsoleFeed::LiveConsoleFeed(ConsoleLink& link, LatestBox<LaserScan>* scans,
-                                 const LaserGeometry& geometry, std::string scene)
-    : link_(link), scans_(scans), geometry_(geometry), scene_(std::move(scene)) {}
+ConsoleEyes::ConsoleEyes(const output::EyeRendererParams& renderer,
+                         const output::BlinkParams& blink)
+    : renderer_(renderer), animator_(blink) {}
 
-bool LiveConsoleFeed::poll(Nanos, std::string& snapshot, std::vector<std::string>& records) {
+bool ConsoleEyes::render(LatestBox<output::EyeCommand>& box, Nanos now, std::string& message) {
+  if (box.take(command_)) {
+    animator_.apply(command_);
+    have_ = true;
+  }
+  if (!have_) return false;
+  renderer_.render(animator_.pose_at(now), frame_);
+  if (frame_.type() != CV_8UC3 || frame_.cols > 65535 || frame_.rows > 65535) return false;
+  const auto w = static_cast<std::uint16_t>(frame_.cols), h = static_cast<std::uint16_t>(frame_.rows);
+  message.assign(8 + static_cast<std::size_t>(w) * h, '\0');
+  message[0] = static_cast<char>(w & 0xff);
+  message[1] = static_cast<char>(w >> 8);
+  message[2] = static_cast<char>(h & 0xff);
+  message[3] = static_cast<char>(h >> 8);
+  message[4] = 1;
+  std::size_t o = 8;
+  for (int y = 0; y < frame_.rows; ++y) {
+    const auto* row = frame_.ptr<std::uint8_t>(y);
+    for (int x = 0; x < frame_.cols; ++x, ++o) {
+      // ITU-R BT.601 luma from B, G, R.
+      const int luma = (29 * row[3 * x] + 150 * row[3 * x + 1] + 77 * row[3 * x + 2]) >> 8;
+      message[o] = static_cast<char>(luma);
+    }
+  }
+  return true;
+}
+
+LiveConsoleFeed::LiveConsoleFeed(ConsoleLink& link, LatestBox<LaserScan>* scans,
+                                 const LaserGeometry& geometry, std::string scene,
+                                 std::unique_ptr<ConsoleEyes> eyes)
+    : link_(link), scans_(scans), geometry_(geometry), scene_(std::move(scene)),
+      eyes_(std::move(eyes)) {}
+
+bool LiveConsoleFeed::eye_image(std::string& message) {
+  return eyes_ != nullptr && eyes_->render(link_.eyes, now_, message);
+}
+
+bool LiveConsoleFeed::poll(Nanos now, std::string& snapshot, std::vector<std::string>& records) {
+  now_ = now;
   while (link_.records.try_pop(record_)) {
     std::string_view line = record_.line();
     if (!line.empty() && line.back() == '\n') line.remove_suffix(1);

@@ -324,10 +324,24 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
     const std::optional<ConsoleBind> bind = parse_console_bind(cfg.console.bind);
     try {
       console_link = std::make_unique<ConsoleLink>();
+      std::unique_ptr<ConsoleEyes> console_eyes;
+      if (mode.eyes) {
+        // The eye display's look at a tenth of its area (a few frames a second to each client).
+        output::EyeRendererParams rp;
+        rp.width_px = std::max(16, cfg.output.eyes.width_px / 3);
+        rp.height_px = std::max(9, cfg.output.eyes.height_px / 3);
+        rp.max_eye_turn_rad = cfg.output.eyes.max_eye_turn_rad;
+        rp.mirror = cfg.output.eyes.mirror;
+        output::BlinkParams bp;
+        bp.rate_hz = cfg.output.eyes.blink_rate_hz;
+        bp.duration_s = cfg.output.eyes.blink_duration_s;
+        console_eyes = std::make_unique<ConsoleEyes>(rp, bp);
+      }
       console_feed = std::make_unique<LiveConsoleFeed>(
           *console_link, nullptr, LaserGeometry::from(BodyTrackerParams::from_config(cfg)),
           console::scene_json(console::scene_from_config(cfg, mode.simulated, session_id,
-                                                         std::string(to_string(cfg.session.condition)))));
+                                                         std::string(to_string(cfg.session.condition)))),
+          std::move(console_eyes));
       console::ConsoleServerOptions co;
       co.address = bind->address;
       co.port = bind->port;
@@ -493,6 +507,7 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
   BehaviourShell behaviour(cfg, setup.method, pipeline.channels(), *records,
                       BehaviourPorts{speaker.get(), eyes.get(), mode.lockstep}, origin);
   session.attach(&behaviour);
+  if (console_link) behaviour.console_eyes(&console_link->eyes);
   {
     FaultMonitorParams fp;
     fp.settle_s = cfg.behaviour.fault_settle_s;

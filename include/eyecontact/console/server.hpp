@@ -56,7 +56,7 @@ struct ConsoleServerOptions {
   std::size_t max_clients = 32;
   Nanos poll_period = std::chrono::milliseconds(80);     // snapshots at 12.5 Hz
   Nanos image_period = std::chrono::milliseconds(250);   // the eyes at 4 Hz
-  std::size_t client_queue_messages = 256;
+  std::size_t client_queue_messages = 512;
   std::size_t client_queue_bytes = 4u << 20;
   Nanos http_idle = std::chrono::seconds(15);
 };

@@ -50,6 +50,8 @@ class BehaviourShell {
   const EyeContactFsm& fsm() const { return fsm_; }
   const MotionPlanner& planner() const { return planner_; }
   std::uint64_t ptu_commands_dropped() const { return ptu_dropped_; }
+  // The operator console's copy of every eye command (console_feed.hpp), set before the loop.
+  void console_eyes(LatestBox<output::EyeCommand>* box) { console_eyes_ = box; }
 
  private:
   void dispatch(const Command& c, Nanos now);
@@ -81,6 +83,7 @@ class BehaviourShell {
   bool halted_in_hold_ = false;  // a halt went to the PTU during this hold
   output::EyeAnimator lockstep_eyes_;  // the eyes as shown, in lockstep (no eye display there)
   std::unique_ptr<struct UtteranceScratch> scratch_;
+  LatestBox<output::EyeCommand>* console_eyes_ = nullptr;
   // Looked up once: no registry lock on the tick (a state change logs a line).
   std::shared_ptr<spdlog::logger> fsm_log_;
 };
