@@ -204,3 +204,43 @@ TEST(Config, NamesRoundTrip) {
 
 }  // namespace
 }  // namespace eyecontact
+
+namespace eyecontact {
+namespace {
+
+TEST(ConsoleBind, PortAloneBindsLoopbackAndAnAddressIsTakenAsGiven) {
+  const auto p = parse_console_bind("8080");
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->address, "127.0.0.1");
+  EXPECT_EQ(p->port, 8080);
+  const auto a = parse_console_bind("0.0.0.0:0");
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->address, "0.0.0.0");
+  EXPECT_EQ(a->port, 0);
+  for (const char* bad : {"", ":", "80a", "65536", "localhost:80", "1.2.3:80", "1.2.3.4:", "-1",
+                          "1.2.3.4:123456", "256.1.1.1:80"})
+    EXPECT_FALSE(parse_console_bind(bad)) << bad;
+  EXPECT_EQ(check_console_bind("none"), "");
+  EXPECT_NE(check_console_bind("x").find("ADDRESS:PORT"), std::string::npos);
+}
+
+TEST(ConsoleBind, IsOffByDefaultAndABadValueNamesFileLineKeyAndTheAllowedValues) {
+  EXPECT_EQ(Config{}.console.bind, "none");
+  EXPECT_EQ(parse_config("console:\n  bind: 127.0.0.1:8080\n", "c.yaml").console.bind,
+            "127.0.0.1:8080");
+  try {
+    parse_config("console:\n  bind: everywhere\n", "c.yaml");
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.issues().size(), 1u);
+    const ConfigIssue& i = e.issues()[0];
+    EXPECT_EQ(i.file, "c.yaml");
+    EXPECT_EQ(i.line, 2);
+    EXPECT_EQ(i.key, "console.bind");
+    EXPECT_NE(i.message.find("allowed: none, PORT or ADDRESS:PORT"), std::string::npos)
+        << i.message;
+  }
+}
+
+}  // namespace
+}  // namespace eyecontact

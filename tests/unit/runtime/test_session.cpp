@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <csignal>
 #include <nlohmann/json.hpp>
 
 #include <string>
@@ -7,6 +8,7 @@
 #include "eyecontact/core/record_sink.hpp"
 #include "eyecontact/runtime/pipeline.hpp"
 #include "eyecontact/runtime/session.hpp"
+#include "eyecontact/runtime/signals.hpp"
 #include "test_support/memory_sink.hpp"
 
 namespace eyecontact {
@@ -33,6 +35,40 @@ TEST(Session, EndsAtItsDurationOnTheSessionClock) {
   clock.advance_by(500ms);
   s.update(clock.now());
   EXPECT_TRUE(s.done());
+}
+
+// A console's override and a signal's make the same record, each naming its source; abort wins
+// over next, and one is taken once.
+TEST(Session, RecordsEachOperatorOverrideWithItsSource) {
+  VirtualClock clock(0s);
+  Channels ch{QueueConfig{}};
+  test_support::MemorySink sink;
+  install_stop_signals();
+  reset_stop();
+  Session s(SessionInfo{}, ch, sink, clock.now());
+  raise_operator_override(OperatorOverride::kForceNext, OverrideSource::kConsole);
+  s.update(clock.now());
+  raise(SIGUSR1);
+  clock.advance_by(1s);
+  s.update(clock.now());
+  raise_operator_override(OperatorOverride::kForceNext, OverrideSource::kConsole);
+  raise(SIGUSR2);
+  clock.advance_by(1s);
+  s.update(clock.now());
+  s.update(clock.now());  // taken once: nothing more
+  ASSERT_EQ(sink.lines.size(), 3u);
+  const auto a = nlohmann::json::parse(sink.lines[0]);
+  const auto b = nlohmann::json::parse(sink.lines[1]);
+  const auto c = nlohmann::json::parse(sink.lines[2]);
+  EXPECT_EQ(a["type"], "operator");
+  EXPECT_EQ(a["action"], "next");
+  EXPECT_EQ(a["source"], "console");
+  EXPECT_EQ(b["action"], "next");
+  EXPECT_EQ(b["source"], "signal");
+  EXPECT_DOUBLE_EQ(b["t"].get<double>(), 1.0);
+  EXPECT_EQ(c["action"], "abort");  // abort wins over the console's next
+  EXPECT_EQ(c["source"], "signal");
+  EXPECT_EQ(take_operator_request().op, OperatorOverride::kNone);
 }
 
 TEST(Session, ReadsTheLatestInputsAndRecordsMeasuredPtuPositionInDegrees) {
