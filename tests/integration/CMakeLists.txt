@@ -134,3 +134,20 @@ eyecontact_test(test_sim_session
 target_compile_definitions(test_sim_session PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>"
                                             EYECONTACT_PATH="$<TARGET_FILE:eyecontact>")
 add_dependencies(test_sim_session eyecontactd eyecontact)
+
+# The operator console (issue 19): a real-time session with --console, headless chromium on its
+# page, the overrides, eyecontact replay after a seek and over a truncated record. One case,
+# holding the realtime lock (the browser and the session share the machine).
+eyecontact_test(test_console_browser
+  SOURCES test_console_browser.cpp
+  DEPENDS nlohmann_json::nlohmann_json Boost::headers
+  LABELS threaded integration
+  TIMEOUT 300
+  COST 30
+  REALTIME_CASES "*")
+target_compile_definitions(test_console_browser PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>"
+                                        EYECONTACT_PATH="$<TARGET_FILE:eyecontact>")
+if(EYECONTACT_SANITIZE)
+  target_compile_definitions(test_console_browser PRIVATE EYECONTACT_SLOW_BUILD=1)
+endif()
+add_dependencies(test_console_browser eyecontactd eyecontact)

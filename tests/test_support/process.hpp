@@ -82,6 +82,8 @@ class Process {
   }
   const std::string& out() const { return out_; }
   const std::string& err() const { return err_; }
+  // While it runs: reads what it has written so far (waiting up to timeout_ms for something).
+  bool read_available(int timeout_ms) { return pump(timeout_ms); }
 
  private:
   // Reads what is available; true when anything was read.
