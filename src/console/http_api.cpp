@@ -7,6 +7,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include <boost/asio/buffer.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket/rfc6455.hpp>
 #include <nlohmann/json.hpp>
 
 namespace eyecontact::console {
@@ -170,6 +173,47 @@ std::optional<ReplayControl> parse_replay_control(std::string_view body, std::st
     return std::nullopt;
   }
   return c;
+}
+
+ParsedDecision decide_bytes(const ConsoleApi& api, std::string_view bytes) {
+  namespace http = boost::beast::http;
+  http::request_parser<http::string_body> parser;
+  parser.header_limit(static_cast<std::uint32_t>(kMaxHeaderBytes));
+  parser.body_limit(kMaxBodyBytes);
+  parser.eager(true);
+  boost::beast::error_code ec;
+  ParsedDecision out;
+  while (!bytes.empty() && !parser.is_done()) {
+    const std::size_t used = parser.put(boost::asio::buffer(bytes.data(), bytes.size()), ec);
+    if (ec == http::error::need_more) {
+      ec = {};
+      break;
+    }
+    if (ec) break;
+    if (used == 0) break;
+    bytes.remove_prefix(used);
+  }
+  if (!ec && !parser.is_done()) {
+    if (!parser.got_some()) return out;
+    parser.put_eof(ec);  // the end of what was sent
+    if (!ec && !parser.is_done()) return out;
+  }
+  out.complete = true;
+  if (ec) {
+    out.parse_status = ec == http::error::body_limit ? 413 : ec == http::error::header_limit ? 431 : 400;
+    return out;
+  }
+  const auto& req = parser.get();
+  const auto view = [](boost::beast::string_view s) { return std::string_view(s.data(), s.size()); };
+  ApiRequest r;
+  r.method = view(req.method_string());
+  r.target = view(req.target());
+  r.authorization = view(req[http::field::authorization]);
+  r.content_type = view(req[http::field::content_type]);
+  r.websocket_upgrade = boost::beast::websocket::is_upgrade(req);
+  r.body = req.body();
+  out.decision = api.decide(r);
+  return out;
 }
 
 ConsoleApi::ConsoleApi(std::string token, bool replay) : token_(std::move(token)), replay_(replay) {

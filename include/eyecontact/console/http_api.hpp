@@ -66,6 +66,16 @@ class ConsoleApi {
   bool replay_;
 };
 
+// The bytes of one whole request, parsed as the server parses what it reads (Beast's parser
+// with the limits above) and decided: for the tests and the fuzzer. `status` 0 with
+// `complete` false: more bytes would be needed.
+struct ParsedDecision {
+  bool complete = false;
+  int parse_status = 0;  // 400 / 413 / 431 when the bytes are not an acceptable request
+  ApiDecision decision;  // when complete and parse_status is 0
+};
+ParsedDecision decide_bytes(const ConsoleApi& api, std::string_view bytes);
+
 // The pieces, for the tests and the fuzzer. The body of POST /api/override:
 // {"action": "next"} or {"action": "abort"}; nothing when it is anything else (*why says what).
 std::optional<OverrideAction> parse_override(std::string_view body, std::string* why);

@@ -135,3 +135,31 @@ TEST(ConsoleToken, IsRandomHexOfTheAskedLengthAndComparedInFull) {
 
 }  // namespace
 }  // namespace eyecontact::console
+
+namespace eyecontact::console {
+namespace {
+
+TEST(ConsoleApi, RequestBytesAreParsedWithTheServersLimits) {
+  const ConsoleApi api(kToken, false);
+  ParsedDecision p = decide_bytes(api, "GET /api/state HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + kToken + "\r\n\r\n");
+  ASSERT_TRUE(p.complete);
+  EXPECT_EQ(p.parse_status, 0);
+  EXPECT_EQ(p.decision.route, Route::kState);
+  const std::string body = R"({"action":"abort"})";
+  p = decide_bytes(api, "POST /api/override HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + kToken +
+                            "\r\nContent-Type: application/json\r\nContent-Length: " +
+                            std::to_string(body.size()) + "\r\n\r\n" + body);
+  EXPECT_EQ(p.decision.override_action, OverrideAction::kAbort);
+  p = decide_bytes(api, "POST /api/override HTTP/1.1\r\nHost: x\r\nContent-Length: 100000\r\n\r\n");
+  EXPECT_EQ(p.parse_status, 413);
+  p = decide_bytes(api, "GET / HTTP/1.1\r\nX: " + std::string(9000, 'a') + "\r\n\r\n");
+  EXPECT_EQ(p.parse_status, 431);
+  p = decide_bytes(api, "\x01\x02garbage\r\n\r\n");
+  EXPECT_EQ(p.parse_status, 400);
+  EXPECT_FALSE(decide_bytes(api, "").complete);
+  // Cut off: the end of the bytes is the end of the request, which is then malformed.
+  EXPECT_EQ(decide_bytes(api, "GET /api/sta").parse_status, 400);
+}
+
+}  // namespace
+}  // namespace eyecontact::console
