@@ -144,6 +144,11 @@ class ConsoleServer::Impl::WsClient final : public Connection,
   void run(http::request<http::string_body> request) {
     request_ = std::move(request);
     beast::get_lowest_layer(ws_).expires_never();
+    // A small kernel send buffer: what a client does not read stays in its bounded queue here
+    // (and it is found out within seconds), not in megabytes of socket memory.
+    beast::error_code ignored;
+    beast::get_lowest_layer(ws_).socket().set_option(net::socket_base::send_buffer_size(64 * 1024),
+                                                     ignored);
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.read_message_max(4096);  // the page sends nothing; a client that floods is closed
     ws_.async_accept(request_, [self = shared_from_this()](beast::error_code ec) {
@@ -162,6 +167,16 @@ class ConsoleServer::Impl::WsClient final : public Connection,
     beast::get_lowest_layer(ws_).socket().close(ec);
   }
   bool closed() const { return closed_; }
+  // A send in flight for longer than client_stall: the client has stopped reading.
+  bool stalled(Nanos now) const { return writing_ && now - write_started_ > server_.options_.client_stall; }
+  void drop() {
+    server_.dropped_.fetch_add(1, std::memory_order_relaxed);
+    records_.clear();
+    snapshot_.reset();
+    image_.reset();
+    queued_bytes_ = 0;
+    close();
+  }
 
   void send_snapshot(const Message& m) {
     snapshot_ = m;
@@ -175,13 +190,7 @@ class ConsoleServer::Impl::WsClient final : public Connection,
     if (closed_) return;
     if (records_.size() >= server_.options_.client_queue_messages ||
         queued_bytes_ + m->size() > server_.options_.client_queue_bytes) {
-      // It does not read (or not fast enough): dropped, its memory freed at once.
-      server_.dropped_.fetch_add(1, std::memory_order_relaxed);
-      records_.clear();
-      snapshot_.reset();
-      image_.reset();
-      queued_bytes_ = 0;
-      close();
+      drop();  // it does not read (or not fast enough): its memory freed at once
       return;
     }
     queued_bytes_ += m->size();
@@ -219,6 +228,7 @@ class ConsoleServer::Impl::WsClient final : public Connection,
       return;
     }
     writing_ = true;
+    write_started_ = server_.clock_.now();
     ws_.binary(binary);
     ws_.async_write(net::buffer(*out_), [self = shared_from_this()](beast::error_code ec,
                                                                     std::size_t) {
@@ -240,6 +250,7 @@ class ConsoleServer::Impl::WsClient final : public Connection,
   std::deque<Message> records_;
   std::size_t queued_bytes_ = 0;
   bool writing_ = false;
+  Nanos write_started_{0};
   bool closed_ = false;
 };
 
@@ -423,7 +434,9 @@ void ConsoleServer::Impl::on_timer() {
   const Nanos now = clock_.now();
   records_scratch_.clear();
   const bool fresh = feed_.poll(now, snapshot_scratch_, records_scratch_);
-  // Forget the clients that have gone.
+  // Drop the clients that have stopped reading; forget the ones that have gone.
+  for (const auto& w : ws_)
+    if (const auto c = w.lock(); c && !c->closed() && c->stalled(now)) c->drop();
   std::erase_if(ws_, [](const std::weak_ptr<WsClient>& w) {
     const auto c = w.lock();
     return !c || c->closed();

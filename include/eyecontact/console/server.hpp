@@ -8,7 +8,8 @@
 // header and body are limited (console/http_api.hpp); an idle HTTP connection is closed after
 // 15 s; every WebSocket client has one slot for the newest snapshot (a newer one replaces an
 // unsent one) and a queue of at most client_queue_messages records and client_queue_bytes
-// bytes; a client whose queue overflows — one that does not read — is dropped.
+// bytes; a client whose queue overflows, or whose send has not completed for client_stall — one
+// that does not read — is dropped.
 
 #include <atomic>
 #include <cstdint>
@@ -59,6 +60,8 @@ struct ConsoleServerOptions {
   std::size_t client_queue_messages = 512;
   std::size_t client_queue_bytes = 4u << 20;
   Nanos http_idle = std::chrono::seconds(15);
+  // A WebSocket client whose send has not completed for this long has stopped reading: dropped.
+  Nanos client_stall = std::chrono::seconds(5);
 };
 
 struct ConsoleServerStats {

@@ -239,6 +239,23 @@ TEST(ConsoleServer, ClientsThatNeverReadAreDroppedAndOthersKeepReceiving) {
   EXPECT_GT(b.size(), 0u);
 }
 
+TEST(ConsoleServer, AClientWhoseSendsDoNotCompleteIsDroppedWithinItsStallTime) {
+  ConsoleServerOptions o;
+  o.client_stall = 300ms;
+  Fixture f(o);
+  net::io_context io;
+  beast::websocket::stream<tcp::socket> stalled(connect_to(io, f.port()));
+  stalled.next_layer().set_option(net::socket_base::receive_buffer_size(4096));
+  stalled.handshake("127.0.0.1", "/ws?token=" + kToken);
+  f.feed.flood(2, 64 * 1024);  // 128 KiB a poll: the socket buffers fill at once, the queue not
+  SteadyClock clock;
+  const Nanos start = clock.now();
+  while (clock.now() - start < 5s && f.server.stats().dropped_clients == 0)
+    std::this_thread::sleep_for(20ms);
+  EXPECT_EQ(f.server.stats().dropped_clients, 1u);
+  EXPECT_LT(clock.now() - start, 3s);
+}
+
 TEST(ConsoleServer, RefusesConnectionsBeyondItsLimit) {
   ConsoleServerOptions o;
   o.max_clients = 3;
