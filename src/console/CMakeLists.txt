@@ -11,5 +11,5 @@ add_custom_command(
 
 eyecontact_module(console
   SOURCES http_api.cpp snapshot.cpp server.cpp replay.cpp ${PAGE_OUT}
-  DEPENDS eyecontact::core eyecontact::devices nlohmann_json::nlohmann_json
+  DEPENDS eyecontact::core eyecontact::devices eyecontact::tracking nlohmann_json::nlohmann_json
           Boost::headers Threads::Threads)

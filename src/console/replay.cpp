@@ -1,6 +1,9 @@
 #include "eyecontact/console/replay.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <span>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -11,6 +14,7 @@
 
 #include "eyecontact/core/geometry.hpp"
 #include "eyecontact/devices/device_health.hpp"
+#include "eyecontact/devices/scip/reply_parser.hpp"
 
 namespace eyecontact::console {
 
@@ -84,6 +88,8 @@ ReplayTimeline ReplayTimeline::parse(std::string_view jsonl) {
       tl.sim_ = bool_or(j, "sim", false);
       tl.session_ = text_or(j, "session");
       tl.condition_ = text_or(j, "condition");
+      if (j.contains("clock_origin_ns") && j["clock_origin_ns"].is_number_integer())
+        tl.clock_origin_ns_ = j["clock_origin_ns"].get<std::int64_t>();
     }
     tl.records_.push_back(std::move(r));
   }
@@ -228,12 +234,85 @@ void ReplayFold::apply(const ReplayRecord& r) {
   if (type == "ptu" && !s_.devices[1].watched) s_.devices[1] = ConsoleDevice{true, true, 0, 0, 0};
 }
 
-ReplayFeed::ReplayFeed(ReplayTimeline timeline, const ConsoleScene& scene)
-    : timeline_(std::move(timeline)) {
+ReplayScans ReplayScans::parse(std::string_view scip, std::string_view times,
+                               std::int64_t origin_ns, const LaserGeometry& geometry) {
+  ReplayScans out;
+  // The chunks: "byte_offset host_time_ns" per read, offsets ascending.
+  std::vector<std::pair<std::uint64_t, std::int64_t>> chunks;
+  std::size_t pos = 0;
+  while (pos < times.size()) {
+    std::size_t end = times.find('\n', pos);
+    if (end == std::string_view::npos) end = times.size();
+    const std::string line(times.substr(pos, end - pos));
+    pos = end + 1;
+    unsigned long long offset = 0;
+    long long ns = 0;
+    if (std::sscanf(line.c_str(), "%llu %lld", &offset, &ns) != 2) continue;
+    if (!chunks.empty() && offset < chunks.back().first) continue;  // not ascending: damaged
+    chunks.emplace_back(offset, ns);
+  }
+  scip::ReplyParser parser;
+  auto scan = std::make_unique<LaserScan>();
+  ConsolePoints points;
+  for (std::size_t i = 0; i < chunks.size() && out.size() < kMaxScans; ++i) {
+    const std::uint64_t from = chunks[i].first;
+    const std::uint64_t to = i + 1 < chunks.size() ? chunks[i + 1].first : scip.size();
+    if (from >= scip.size() || to <= from) continue;
+    const double t = static_cast<double>(chunks[i].second - origin_ns) / 1e9;
+    parser.feed_all(std::span<const char>(scip.data() + from, std::min<std::uint64_t>(to, scip.size()) - from),
+                    [&](const scip::Reply& reply) {
+                      if (out.size() >= kMaxScans) return;
+                      if (scip::decode_scan(reply, *scan) != scip::DecodeError::kNone) return;
+                      if (static_cast<std::size_t>(scan->first_step) + scan->count > LaserScan::kMaxSteps)
+                        return;
+                      scan_to_points(*scan, geometry, points);
+                      out.t_s_.push_back(t);
+                      out.points_.push_back(points);
+                    });
+  }
+  return out;
+}
+
+ReplayScans ReplayScans::load(const std::filesystem::path& dir,
+                              std::optional<std::int64_t> origin_ns,
+                              const LaserGeometry& geometry, std::string* note) {
+  const auto read = [](const std::filesystem::path& f, std::string& text) {
+    std::ifstream in(f, std::ios::binary);
+    if (!in) return false;
+    std::ostringstream s;
+    s << in.rdbuf();
+    text = s.str();
+    return true;
+  };
+  std::string scip, times;
+  if (!read(dir / "laser.scip", scip) || !read(dir / "laser.scip.times", times)) {
+    if (note) *note = "no laser.scip with laser.scip.times: no laser points";
+    return {};
+  }
+  if (!origin_ns) {
+    if (note) *note = "session_start has no clock_origin_ns: no laser points";
+    return {};
+  }
+  ReplayScans s = parse(scip, times, *origin_ns, geometry);
+  if (note) *note = fmt::format("{} laser scans", s.size());
+  return s;
+}
+
+const ConsolePoints* ReplayScans::at(double t) const {
+  const auto it = std::upper_bound(t_s_.begin(), t_s_.end(), t);
+  if (it == t_s_.begin()) return nullptr;
+  const std::size_t i = static_cast<std::size_t>(it - t_s_.begin()) - 1;
+  return t - t_s_[i] < 1.0 ? &points_[i] : nullptr;
+}
+
+ReplayFeed::ReplayFeed(ReplayTimeline timeline, const ConsoleScene& scene, ReplayScans scans)
+    : timeline_(std::move(timeline)), scans_(std::move(scans)) {
   std::string s = scene_json(scene);
   s.pop_back();  // the object's closing brace: the replay's facts go in
-  s += fmt::format(",\"replay\":{{\"duration_s\":{:.3f},\"records\":{},\"skipped_lines\":{}}}}}",
-                   timeline_.duration_s(), timeline_.records().size(), timeline_.skipped_lines());
+  s += fmt::format(
+      ",\"replay\":{{\"duration_s\":{:.3f},\"records\":{},\"skipped_lines\":{},\"scans\":{}}}}}",
+      timeline_.duration_s(), timeline_.records().size(), timeline_.skipped_lines(),
+      scans_.size());
   scene_ = std::move(s);
 }
 
@@ -275,7 +354,7 @@ bool ReplayFeed::poll(Nanos now, std::string& snapshot, std::vector<std::string>
   last_now_ = now;
   if (!changed_) return false;
   changed_ = false;
-  snapshot = snapshot_json(fold_.snapshot());
+  snapshot = snapshot_json(fold_.snapshot(), scans_.at(t_));
   snapshot.pop_back();
   snapshot += fmt::format(",\"replay\":{{\"playing\":{},\"speed\":{},\"duration_s\":{:.3f}}}}}",
                           playing_ ? "true" : "false", speed_, timeline_.duration_s());

@@ -28,6 +28,21 @@ constexpr std::array<const char*, 4> kDeviceNames{"laser", "ptu", "camera", "fdm
 
 }  // namespace
 
+void scan_to_points(const LaserScan& scan, const LaserGeometry& g, ConsolePoints& out) {
+  out.count = 0;
+  const std::size_t n = scan.count;
+  const std::size_t stride = n / ConsolePoints::kMax + 1;
+  for (std::size_t i = 0; i < n && out.count < ConsolePoints::kMax; i += stride) {
+    const int step = static_cast<int>(scan.first_step + i);
+    if (step < 0 || step >= static_cast<int>(LaserScan::kMaxSteps)) break;
+    const double r = scan.ranges_mm[i] / 1000.0;
+    if (r < g.min_range_m() || r > g.max_range_m()) continue;  // error codes, nothing seen
+    out.x_m[out.count] = static_cast<float>(g.pose().x_m + r * g.dir_x(step));
+    out.y_m[out.count] = static_cast<float>(g.pose().y_m + r * g.dir_y(step));
+    ++out.count;
+  }
+}
+
 ConsoleScene scene_from_config(const Config& c, bool simulated, std::string session,
                                std::string condition) {
   ConsoleScene s;

@@ -61,21 +61,6 @@ void fill_console_snapshot(console::ConsoleSnapshot& s, const Session& session,
   s.faults = session.faults() ? session.faults()->faults() : 0;
 }
 
-void scan_to_points(const LaserScan& scan, const LaserGeometry& g, console::ConsolePoints& out) {
-  out.count = 0;
-  const std::size_t n = scan.count;
-  const std::size_t stride = n / console::ConsolePoints::kMax + 1;
-  for (std::size_t i = 0; i < n && out.count < console::ConsolePoints::kMax; i += stride) {
-    const int step = static_cast<int>(scan.first_step + i);
-    if (step < 0 || step >= static_cast<int>(LaserScan::kMaxSteps)) break;
-    const double r = scan.ranges_mm[i] / 1000.0;
-    if (r < g.min_range_m() || r > g.max_range_m()) continue;  // error codes, nothing seen
-    out.x_m[out.count] = static_cast<float>(g.pose().x_m + r * g.dir_x(step));
-    out.y_m[out.count] = static_cast<float>(g.pose().y_m + r * g.dir_y(step));
-    ++out.count;
-  }
-}
-
 ConsoleEyes::ConsoleEyes(const output::EyeRendererParams& renderer,
                          const output::BlinkParams& blink)
     : renderer_(renderer), animator_(blink) {}
@@ -124,7 +109,7 @@ bool LiveConsoleFeed::poll(Nanos now, std::string& snapshot, std::vector<std::st
     if (!line.empty() && line.back() == '\n') line.remove_suffix(1);
     records.emplace_back(line);
   }
-  if (scans_ != nullptr && scans_->take(*scan_)) scan_to_points(*scan_, geometry_, points_);
+  if (scans_ != nullptr && scans_->take(*scan_)) console::scan_to_points(*scan_, geometry_, points_);
   if (!link_.snapshots.take(snapshot_)) return false;
   snapshot = console::snapshot_json(snapshot_, &points_);
   return true;

@@ -403,7 +403,10 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
         .field("seed", info.seed)
         .field("version", kVersion)
         .field("config_sha256", config_sha)
-        .field("sim", info.sim);
+        .field("sim", info.sim)
+        // The session clock at t = 0: what relates the device captures' host times
+        // (laser.scip.times) to session time (eyecontact replay draws the scans with it).
+        .field("clock_origin_ns", static_cast<std::int64_t>(origin.count()));
     if (info.situation) r.field("situation", to_string(*info.situation));
     else r.null_field("situation");
     r.field("fast", info.fast);

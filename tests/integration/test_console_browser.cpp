@@ -222,6 +222,14 @@ TEST(Console, BrowserShowsTheLiveStateOverridesRecordAlikeAndTheReplaySeeks) {
   std::snprintf(body, sizeof body, R"({"t_s":%.3f})", seek_to);
   EXPECT_EQ(status(http(rurl.port, "POST", "/api/replay", rurl.token, body)), 200);
   EXPECT_EQ(status(http(rurl.port, "POST", "/api/override", rurl.token, R"({"action":"next"})")), 409);
+  {
+    // The laser's points from laser.scip at the replay's time.
+    std::this_thread::sleep_for(300ms);
+    const std::string st = http(rurl.port, "GET", "/api/state", rurl.token);
+    const auto js = nlohmann::json::parse(st.substr(st.find("\r\n\r\n") + 4));
+    EXPECT_GT(js["points"]["x_m"].size(), 100u);
+    EXPECT_GT(js["scene"]["replay"]["scans"].get<int>(), 100);
+  }
   const Shown replayed = browse(rurl.full, &dom);
   EXPECT_NEAR(replayed.t_s, seek_to, 1e-3) << dom.substr(0, 3000);
   EXPECT_EQ(replayed.fsm, recorded_at(all, seek_to).fsm);

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,6 +41,8 @@ class ReplayTimeline {
   bool sim() const { return sim_; }
   const std::string& session() const { return session_; }
   const std::string& condition() const { return condition_; }
+  // session_start's clock_origin_ns (none in sessions recorded before it was added).
+  std::optional<std::int64_t> clock_origin_ns() const { return clock_origin_ns_; }
 
   // The session's state at time t (records with t_s <= t), as the loop would have shown it.
   ConsoleSnapshot state_at(double t) const;
@@ -52,6 +55,7 @@ class ReplayTimeline {
   double duration_s_ = 0.0;
   bool sim_ = false;
   std::string session_, condition_;
+  std::optional<std::int64_t> clock_origin_ns_;
 };
 
 // Folds records into a snapshot, one at a time (ReplayTimeline::state_at, and the feed as it
@@ -69,10 +73,33 @@ class ReplayFold {
   double bodies_t_ = -1.0;
 };
 
+// The laser's scans of a recorded session, for the room view: laser.scip (the bytes the laser
+// sent) decoded with the driver's own parser, each scan timed by laser.scip.times (the host time
+// its bytes arrived) minus session_start's clock_origin_ns. At most kMaxScans (the first ones:
+// ≈ 55 min at 10 Hz), every second step.
+class ReplayScans {
+ public:
+  static constexpr std::size_t kMaxScans = 32768;
+  // Empty (and *note says why) when the files are missing, or the record has no origin.
+  static ReplayScans load(const std::filesystem::path& dir,
+                          std::optional<std::int64_t> clock_origin_ns,
+                          const LaserGeometry& geometry, std::string* note);
+  // The capture's bytes and times as text, for the tests and the fuzzer.
+  static ReplayScans parse(std::string_view scip, std::string_view times,
+                           std::int64_t clock_origin_ns, const LaserGeometry& geometry);
+  std::size_t size() const { return t_s_.size(); }
+  // The newest scan at or before t, when it is less than 1 s old; null otherwise.
+  const ConsolePoints* at(double t) const;
+
+ private:
+  std::vector<double> t_s_;
+  std::vector<ConsolePoints> points_;
+};
+
 class ReplayFeed final : public ConsoleFeed {
  public:
   // `scene`: the session's (scene_from_config of its config.yaml), with the replay's facts added.
-  ReplayFeed(ReplayTimeline timeline, const ConsoleScene& scene);
+  ReplayFeed(ReplayTimeline timeline, const ConsoleScene& scene, ReplayScans scans = {});
 
   bool poll(Nanos now, std::string& snapshot, std::vector<std::string>& records) override;
   const std::string& scene() const override { return scene_; }
@@ -86,6 +113,7 @@ class ReplayFeed final : public ConsoleFeed {
  private:
   void seek(double t, std::vector<std::string>* records);
   ReplayTimeline timeline_;
+  ReplayScans scans_;
   std::string scene_;
   ReplayFold fold_;
   std::size_t next_ = 0;   // the next record to apply

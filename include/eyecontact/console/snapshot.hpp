@@ -15,6 +15,7 @@
 
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/observations.hpp"
+#include "eyecontact/tracking/scan_points.hpp"
 
 namespace eyecontact::console {
 
@@ -92,6 +93,9 @@ struct ConsoleScene {
   // The SRM's field-of-view limits around the participant's head direction.
   double cfov_rad = 0.0, npfov_rad = 0.0, fpfov_rad = 0.0;
 };
+
+// The scan's points in the room frame, at most ConsolePoints::kMax (every n-th step).
+void scan_to_points(const LaserScan& scan, const LaserGeometry& geometry, ConsolePoints& out);
 
 // The scene of a session with this config (`simulated`: the sim's room and paintings).
 ConsoleScene scene_from_config(const Config& config, bool simulated, std::string session,

@@ -19,7 +19,7 @@
 #include "eyecontact/output/eye_renderer.hpp"
 #include "eyecontact/runtime/session.hpp"
 #include "eyecontact/runtime/tick_loop.hpp"
-#include "eyecontact/tracking/scan_points.hpp"
+#include "eyecontact/tracking/scan_points.hpp"  // LaserGeometry
 
 namespace eyecontact {
 
@@ -55,9 +55,6 @@ void fill_console_snapshot(console::ConsoleSnapshot& s, const Session& session,
                            const LoopStats& loop, double p99_ms, std::uint64_t records_lost,
                            Nanos now);
 
-// The scan's points in the room frame, at most ConsolePoints::kMax (every n-th step).
-void scan_to_points(const LaserScan& scan, const LaserGeometry& geometry,
-                    console::ConsolePoints& out);
 
 class LiveConsoleFeed final : public console::ConsoleFeed {
  public:

@@ -13,6 +13,8 @@
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/exit_code.hpp"
+#include "eyecontact/tracking/body_tracker_params.hpp"
+#include "eyecontact/tracking/scan_points.hpp"
 #include "registry.hpp"
 
 namespace {
@@ -61,7 +63,11 @@ int run_replay(const ReplayOptions& o) {
       config, timeline.sim(), timeline.session(), timeline.condition());
   const std::size_t records = timeline.records().size(), skipped = timeline.skipped_lines();
   const double duration = timeline.duration_s();
-  console::ReplayFeed feed(std::move(timeline), scene);
+  std::string scans_note;
+  console::ReplayScans scans = console::ReplayScans::load(
+      o.dir, timeline.clock_origin_ns(), LaserGeometry::from(BodyTrackerParams::from_config(config)),
+      &scans_note);
+  console::ReplayFeed feed(std::move(timeline), scene, std::move(scans));
   SteadyClock clock;
   console::ReplayControl start;
   start.t_s = o.start_s;
@@ -84,7 +90,7 @@ int run_replay(const ReplayOptions& o) {
   server->start();
   std::cerr << me << ": " << o.dir << ": " << records << " records over " << duration << " s"
             << (skipped ? ", " + std::to_string(skipped) + " lines skipped (not whole records)" : "")
-            << "\n"
+            << "; " << scans_note << "\n"
             << me << ": console: " << server->url() << "\n";
   while (!g_replay_stop.load()) clock.sleep_until(clock.now() + std::chrono::milliseconds(100));
   server->stop();

@@ -121,3 +121,49 @@ TEST(ReplayFeed, PlaysPausesSeeksAndStopsAtTheEnd) {
 
 }  // namespace
 }  // namespace eyecontact::console
+
+#include "eyecontact/devices/scip/reply_encoder.hpp"
+#include "eyecontact/devices/scip/status.hpp"
+
+namespace eyecontact::console {
+namespace {
+
+// Two scans of steps 384-386 (straight ahead and the next two to the left), 1 m and 2 m, arriving
+// 0.1 s and 0.2 s after the session's origin, the second in two reads: the room view's points at
+// the times of laser.scip.times, on the session's clock.
+TEST(ReplayScans, DecodesTheCaptureAndTimesEachScanByItsLastRead) {
+  std::string scip, times;
+  const std::int64_t origin = 5'000'000'000;
+  const std::uint16_t near_values[] = {1000, 1000, 1000};
+  const std::uint16_t far_values[] = {2000, 2000, 2000};
+  scip::append_simple_reply(scip, "MD0384038601000", scip::kStatusOk);
+  scip::append_scan_reply(scip, scip::scan_block_echo("MD0384038601000", 0), scip::kStatusScanData,
+                          100, near_values, 3);
+  times += "0 " + std::to_string(origin + 100'000'000) + "\n";
+  const std::size_t second = scip.size();
+  scip::append_scan_reply(scip, scip::scan_block_echo("MD0384038601000", 0), scip::kStatusScanData,
+                          200, far_values, 3);
+  times += std::to_string(second) + " " + std::to_string(origin + 150'000'000) + "\n";
+  times += std::to_string(second + 10) + " " + std::to_string(origin + 200'000'000) + "\n";
+  times += "garbage line\n";
+  const ReplayScans s = ReplayScans::parse(scip, times, origin, LaserGeometry(Pose2{0.5, 0.0, 0.0}));
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s.at(0.05), nullptr);  // before the first scan
+  const ConsolePoints* a = s.at(0.15);
+  ASSERT_NE(a, nullptr);
+  ASSERT_EQ(a->count, 3);
+  EXPECT_NEAR(a->x_m[0], 1.5, 1e-5);  // step 384: straight ahead of a laser at x = 0.5 m
+  EXPECT_NEAR(a->y_m[0], 0.0, 1e-5);
+  EXPECT_NEAR(a->y_m[1], std::sin(2 * kPi / 1024), 1e-5);  // step 385: 1/1024 turn to the left
+  const ConsolePoints* b = s.at(0.25);
+  ASSERT_NE(b, nullptr);
+  EXPECT_NEAR(b->x_m[0], 2.5, 1e-5);  // the second scan, complete with its last read at 0.2 s
+  EXPECT_EQ(s.at(5.0), nullptr);      // older than 1 s: no points rather than stale ones
+  EXPECT_EQ(ReplayScans::parse(scip.substr(0, second + 30), times, origin, LaserGeometry()).size(), 1u);
+  std::string note;
+  EXPECT_EQ(ReplayScans::load("/nonexistent", origin, LaserGeometry(), &note).size(), 0u);
+  EXPECT_NE(note.find("no laser.scip"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace eyecontact::console
