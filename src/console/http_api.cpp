@@ -19,7 +19,7 @@ namespace {
 using nlohmann::json;
 
 std::string error_json(std::string_view message) {
-  return json{{"error", std::string(message)}}.dump();
+  return json{{"error", std::string(message)}}.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 ApiDecision error(int status, std::string_view message, std::string allow = {}) {

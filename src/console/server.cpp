@@ -433,7 +433,14 @@ void ConsoleServer::Impl::on_timer() {
   if (stopping_) return;
   const Nanos now = clock_.now();
   records_scratch_.clear();
-  const bool fresh = feed_.poll(now, snapshot_scratch_, records_scratch_);
+  bool fresh = false;
+  try {
+    fresh = feed_.poll(now, snapshot_scratch_, records_scratch_);
+  } catch (const std::exception&) {
+    // A feed that cannot make this snapshot (out of memory, a record it cannot render) sends
+    // nothing this time; the timer runs on.
+    fresh = false;
+  }
   // Drop the clients that have stopped reading; forget the ones that have gone.
   for (const auto& w : ws_)
     if (const auto c = w.lock(); c && !c->closed() && c->stalled(now)) c->drop();
@@ -460,7 +467,13 @@ void ConsoleServer::Impl::on_timer() {
   }
   if (now >= next_image_) {
     next_image_ = now + options_.image_period;
-    if (feed_.eye_image(image_scratch_)) {
+    bool image = false;
+    try {
+      image = feed_.eye_image(image_scratch_);
+    } catch (const std::exception&) {
+      image = false;
+    }
+    if (image) {
       latest_image_ = std::make_shared<const std::string>(image_scratch_);
       for (const auto& w : ws_)
         if (const auto c = w.lock()) c->send_image(latest_image_);

@@ -92,7 +92,7 @@ std::string scene_json(const ConsoleScene& s) {
                            {"x_m", num(s.paintings[i].x_m)},
                            {"y_m", num(s.paintings[i].y_m)}});
   j["paintings"] = std::move(paintings);
-  return j.dump();
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 std::string snapshot_json(const ConsoleSnapshot& s, const ConsolePoints* points) {
@@ -183,7 +183,7 @@ std::string snapshot_json(const ConsoleSnapshot& s, const ConsolePoints* points)
       ys.push_back(num(points->y_m[i], 100.0));
     }
   j["points"] = {{"x_m", std::move(xs)}, {"y_m", std::move(ys)}};
-  return j.dump();
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 }  // namespace eyecontact::console

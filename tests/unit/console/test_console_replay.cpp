@@ -73,6 +73,17 @@ TEST(ReplayTimeline, ATruncatedOrDamagedFileLosesOnlyItsBadLines) {
   EXPECT_THROW(ReplayTimeline::load("/nonexistent-session"), std::runtime_error);
 }
 
+// A name cut to the snapshot's 24 bytes inside a UTF-8 character (a hostile or damaged record)
+// still gives JSON the page can read.
+TEST(ReplayTimeline, ANameCutInsideACharacterStillGivesValidJson) {
+  const ReplayTimeline tl = ReplayTimeline::parse(
+      "{\"t\":1,\"type\":\"state\",\"from\":\"IDLE\",\"to\":\"x\u00c4\u00c4\u00c4\u00c4\u00c4\u00c4"
+      "\u00c4\u00c4\u00c4\u00c4\u00c4\u00c4\u00c4\u00c4\"}\n");
+  ASSERT_EQ(tl.records().size(), 1u);
+  const std::string j = snapshot_json(tl.state_at(2.0));
+  EXPECT_TRUE(nlohmann::json::accept(j)) << j;
+}
+
 TEST(ReplayFeed, PlaysPausesSeeksAndStopsAtTheEnd) {
   ReplayFeed feed(ReplayTimeline::parse(kSession), ConsoleScene{});
   EXPECT_NE(feed.scene().find("\"replay\":{\"duration_s\":63.000"), std::string::npos);
