@@ -137,10 +137,13 @@ TEST(Console, BrowserShowsTheLiveStateOverridesRecordAlikeAndTheReplaySeeks) {
                                         "(tools/install-deps installs it)";
   test_support::TempDir dir;
   const std::string cfg = dir.path() + "/sim.yaml";
-  // A long ladder nobody answers: the FSM moves between ACT and WAIT_RESPONSE, so each override
-  // has something to cut short.
+  // The longest ladder, nobody answering: the FSM moves between ACT and WAIT_RESPONSE for ≈ 30 s
+  // (however slowly a sanitized daemon and the browser start), so each override has something to
+  // cut short.
+  const std::string methods = dir.path() + "/methods.yaml";
+  std::ofstream(methods) << "methods:\n  M4:\n    ladder: [HT, HS, HT, HS, HT, HS, HT, HS]\n";
   std::ofstream(cfg) << "session: {log_dir: " << dir.path() << ", observe_s: 2}\n"
-                     << "behaviour: {response_wait_s: 2.0}\n"
+                     << "behaviour: {response_wait_s: 3.0, methods_file: " << methods << "}\n"
                      << "output:\n  eyes: {display: none}\n  speech: {playback: false}\n"
                      << "devices: {ptu: {accel_deg_s2: 2000}}\n"
                      << "sim:\n  homing_s: 0.2\n  situation: NPFOV\n"
