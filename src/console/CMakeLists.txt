@@ -4,9 +4,11 @@
 set(PAGE_OUT ${CMAKE_CURRENT_BINARY_DIR}/console_page.cpp)
 add_custom_command(
   OUTPUT ${PAGE_OUT}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${PAGE_OUT} -DPAGE=${CMAKE_CURRENT_SOURCE_DIR}/page/index.html
-          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedConsolePage.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/page/index.html ${PROJECT_SOURCE_DIR}/cmake/EmbedConsolePage.cmake
+  COMMAND ${CMAKE_COMMAND} -DOUT=${PAGE_OUT} -DHEADER=eyecontact/console/server.hpp
+          -DNAMESPACE=eyecontact::console -DNAMES=kConsolePage
+          -DFILES=${CMAKE_CURRENT_SOURCE_DIR}/page/index.html -DFROM=src/console/page/index.html
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/page/index.html ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
   COMMENT "Embedding the console's page")
 
 eyecontact_module(console

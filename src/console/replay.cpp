@@ -265,7 +265,7 @@ ReplayScans ReplayScans::parse(std::string_view scip, std::string_view times,
                       if (scip::decode_scan(reply, *scan) != scip::DecodeError::kNone) return;
                       if (static_cast<std::size_t>(scan->first_step) + scan->count > LaserScan::kMaxSteps)
                         return;
-                      scan_to_points(*scan, geometry, points);
+                      scan_to_console_points(*scan, geometry, points);
                       out.t_s_.push_back(t);
                       out.points_.push_back(points);
                     });

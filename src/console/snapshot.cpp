@@ -28,7 +28,8 @@ constexpr std::array<const char*, 4> kDeviceNames{"laser", "ptu", "camera", "fdm
 
 }  // namespace
 
-void scan_to_points(const LaserScan& scan, const LaserGeometry& g, ConsolePoints& out) {
+void scan_to_console_points(const LaserScan& scan, const LaserGeometry& g,
+                            ConsolePoints& out) {
   out.count = 0;
   const std::size_t n = scan.count;
   const std::size_t stride = n / ConsolePoints::kMax + 1;

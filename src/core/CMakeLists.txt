@@ -4,11 +4,13 @@ set(EMBED_OUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_configs.cpp)
 add_custom_command(
   OUTPUT ${EMBED_OUT}
   COMMAND ${CMAKE_COMMAND} -DOUT=${EMBED_OUT}
-          -DSIM=${PROJECT_SOURCE_DIR}/config/sim.yaml
-          -DROBOT=${PROJECT_SOURCE_DIR}/config/eyecontact.yaml
-          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedConfigs.cmake
+          -DHEADER=eyecontact/core/embedded_configs.hpp -DNAMESPACE=eyecontact::embedded
+          -DNAMES=kSimYaml,kRobotYaml
+          -DFILES=${PROJECT_SOURCE_DIR}/config/sim.yaml,${PROJECT_SOURCE_DIR}/config/eyecontact.yaml
+          "-DFROM=config/sim.yaml and config/eyecontact.yaml"
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
   DEPENDS ${PROJECT_SOURCE_DIR}/config/sim.yaml ${PROJECT_SOURCE_DIR}/config/eyecontact.yaml
-          ${PROJECT_SOURCE_DIR}/cmake/EmbedConfigs.cmake
+          ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
   COMMENT "Embedding config/sim.yaml and config/eyecontact.yaml")
 
 configure_file(version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)

@@ -171,7 +171,7 @@ EyeDisplayStats EyeDisplay::stats() const {
 const cv::Mat& EyeDisplay::step(Nanos now) {
   open_video();
   render_slot(now);
-  if (window_open_) show_window();
+  if (window_) show_window();
   return frame_;
 }
 
@@ -224,7 +224,7 @@ void EyeDisplay::run() {
   Nanos slot = clock_.now();
   do {  // at least one frame, so that even a short run leaves a playable video
     render_slot(slot);
-    if (window_open_) show_window();
+    if (window_) show_window();
     slot += period;
     const Nanos now = clock_.now();
     if (now >= slot + period) {
@@ -258,8 +258,7 @@ void EyeDisplay::open_window() {
     logging::get("eyes")->warn("eyes: cannot open the eye window: {}", e.what());
     window_.reset();
   }
-  window_open_ = window_ != nullptr;
-  window_flag_.store(window_open_, std::memory_order_relaxed);
+  window_flag_.store(window_ != nullptr, std::memory_order_relaxed);
 }
 
 void EyeDisplay::show_window() {
@@ -268,14 +267,12 @@ void EyeDisplay::show_window() {
     frames_shown_.fetch_add(1, std::memory_order_relaxed);
   } catch (const std::exception& e) {
     logging::get("eyes")->warn("eyes: the eye window failed ({}); running headless", e.what());
-    window_open_ = false;
-    window_flag_.store(false, std::memory_order_relaxed);
+    close_window();
   }
 }
 
 void EyeDisplay::close_window() {
   window_.reset();  // destroys the window
-  window_open_ = false;
   window_flag_.store(false, std::memory_order_relaxed);
 }
 

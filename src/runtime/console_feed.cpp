@@ -109,7 +109,8 @@ bool LiveConsoleFeed::poll(Nanos now, std::string& snapshot, std::vector<std::st
     if (!line.empty() && line.back() == '\n') line.remove_suffix(1);
     records.emplace_back(line);
   }
-  if (scans_ != nullptr && scans_->take(*scan_)) console::scan_to_points(*scan_, geometry_, points_);
+  if (scans_ != nullptr && scans_->take(*scan_))
+    console::scan_to_console_points(*scan_, geometry_, points_);
   if (!link_.snapshots.take(snapshot_)) return false;
   snapshot = console::snapshot_json(snapshot_, &points_);
   return true;

@@ -19,6 +19,7 @@
 #include <string>
 #include <thread>
 
+#include "test_support/http_client.hpp"
 #include "test_support/events.hpp"
 #include "test_support/process.hpp"
 #include "test_support/sim_config.hpp"
@@ -57,31 +58,14 @@ std::optional<Url> parse_url(const std::string& text) {
 // One HTTP request (Connection: close); the whole response.
 std::string http(int port, const std::string& method, const std::string& target,
                  const std::string& token, const std::string& body = {}) {
-  net::io_context io;
-  net::ip::tcp::socket s(io);
-  boost::system::error_code ec;
-  s.connect({net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)}, ec);
-  if (ec) return {};
-  timeval tv{10, 0};
-  setsockopt(s.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   std::string r = method + " " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n";
   if (!token.empty()) r += "Authorization: Bearer " + token + "\r\n";
   if (method == "POST")
     r += "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) + "\r\n";
   r += "\r\n" + body;
-  net::write(s, net::buffer(r), ec);
-  std::string out;
-  char buf[8192];
-  for (;;) {
-    const std::size_t n = s.read_some(net::buffer(buf), ec);
-    if (ec) break;
-    out.append(buf, n);
-  }
-  return out;
+  return test_support::http_exchange(port, r, 10);
 }
-int status(const std::string& response) {
-  return response.rfind("HTTP/1.1 ", 0) == 0 ? std::stoi(response.substr(9, 3)) : 0;
-}
+int status(const std::string& response) { return test_support::http_status(response); }
 
 struct Shown {
   double t_s = -1.0;

@@ -102,7 +102,8 @@ class ConsoleServer {
   bool started_ = false;
 };
 
-// The page (src/console/page/index.html, compiled in).
-std::string_view console_page();
+// The page (src/console/page/index.html, compiled in by cmake/EmbedText.cmake).
+extern const std::string_view kConsolePage;
+inline std::string_view console_page() { return kConsolePage; }
 
 }  // namespace eyecontact::console

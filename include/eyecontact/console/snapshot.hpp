@@ -95,7 +95,8 @@ struct ConsoleScene {
 };
 
 // The scan's points in the room frame, at most ConsolePoints::kMax (every n-th step).
-void scan_to_points(const LaserScan& scan, const LaserGeometry& geometry, ConsolePoints& out);
+void scan_to_console_points(const LaserScan& scan, const LaserGeometry& geometry,
+                            ConsolePoints& out);
 
 // The scene of a session with this config (`simulated`: the sim's room and paintings).
 ConsoleScene scene_from_config(const Config& config, bool simulated, std::string session,

@@ -1,5 +1,5 @@
 #pragma once
-// The config files of the repository, compiled in (see cmake/EmbedConfigs.cmake).
+// The config files of the repository, compiled in (see cmake/EmbedText.cmake).
 
 #include <string_view>
 

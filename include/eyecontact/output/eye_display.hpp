@@ -117,7 +117,6 @@ class EyeDisplay {
   std::unique_ptr<media::Window> window_;
   bool video_tried_ = false;
   bool use_window_ = false;
-  bool window_open_ = false;          // window_ is open and has not failed
   std::thread thread_;
   std::atomic<bool> stop_{false};
   bool have_first_ = false;

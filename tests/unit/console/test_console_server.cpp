@@ -20,6 +20,7 @@
 
 #include "eyecontact/console/server.hpp"
 #include "eyecontact/console/snapshot.hpp"
+#include "test_support/http_client.hpp"
 
 namespace eyecontact::console {
 namespace {
@@ -76,25 +77,10 @@ tcp::socket connect_to(net::io_context& io, int port) {
 
 // Sends raw bytes, reads until the server closes (or 5 s pass).
 std::string exchange(int port, const std::string& bytes) {
-  net::io_context io;
-  tcp::socket s = connect_to(io, port);
-  beast::error_code ec;
-  net::write(s, net::buffer(bytes), ec);
-  s.shutdown(tcp::socket::shutdown_send, ec);  // all sent: the server sees the end
-  std::string out;
-  char buf[4096];
-  for (;;) {
-    const std::size_t n = s.read_some(net::buffer(buf), ec);
-    if (ec) break;
-    out.append(buf, n);
-  }
-  return out;
+  return test_support::http_exchange(port, bytes);
 }
 
-int status_of(const std::string& response) {
-  if (response.rfind("HTTP/1.1 ", 0) != 0) return 0;
-  return std::stoi(response.substr(9, 3));
-}
+int status_of(const std::string& response) { return test_support::http_status(response); }
 
 std::string request(const std::string& method, const std::string& target,
                     const std::string& auth = {}, const std::string& body = {},
