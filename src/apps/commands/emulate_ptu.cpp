@@ -16,10 +16,6 @@
 
 namespace {
 
-volatile std::sig_atomic_t g_emulate_ptu_stop = 0;
-
-extern "C" void emulate_ptu_on_signal(int /*sig*/) { g_emulate_ptu_stop = 1; }
-
 struct EmulatePtuFlags {
   std::string link;
   bool banner = false;
@@ -62,14 +58,14 @@ int run_emulate_ptu(const EmulatePtuFlags& f) {
   if (f.unplug_after_s) o.unplug_after = from_seconds(*f.unplug_after_s);
   o.replug_after = from_seconds(f.replug_after_s);
 
-  eyecontact::apps::on_stop_signals(emulate_ptu_on_signal);
+  const eyecontact::apps::StopSignals stop_signals;
 
   eyecontact::SteadyClock clock;
   try {
     eyecontact::ptu::PtuEmulator emu(o, clock);
     std::cout << "PTU-D46 emulator: " << emu.link_path() << " -> " << emu.slave_path()
               << " (Ctrl-C to stop)" << std::endl;
-    while (!g_emulate_ptu_stop) clock.sleep_until(clock.now() + std::chrono::milliseconds(50));
+    while (!stop_signals.stopped()) clock.sleep_until(clock.now() + std::chrono::milliseconds(50));
     std::cout << "PTU-D46 emulator: stopping, removing " << emu.link_path() << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "eyecontact emulate ptu: " << e.what() << "\n";

@@ -17,11 +17,6 @@
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
-
-extern "C" void emulate_urg_on_stop_signal(int) { g_stop.store(true); }
-
 struct EmulateUrgOptions {
   std::string link;
   std::string scene_file;
@@ -82,7 +77,7 @@ int run_emulate_urg(const EmulateUrgOptions& o) {
 
   // Before the link exists: a stop signal from now on ends the loop, and the destructor removes
   // the link (SIGINT, SIGTERM, SIGHUP never leave it behind).
-  eyecontact::apps::on_stop_signals(emulate_urg_on_stop_signal);
+  const eyecontact::apps::StopSignals stop_signals;
   SteadyClock clock;
   std::optional<scip::UrgEmulator> emulator;
   try {
@@ -98,7 +93,7 @@ int run_emulate_urg(const EmulateUrgOptions& o) {
             << " (boots in " << (o.boot_scip2 ? "SCIP 2.0" : "SCIP 1.1") << ", "
             << scene_cfg.ellipses.size() << " ellipse(s), seed " << o.seed
             << "); Ctrl-C to stop" << std::endl;
-  emulator->run(g_stop);
+  emulator->run(stop_signals.flag());
   const auto s = emulator->stats();
   emulator.reset();  // removes the symlink (PtyDevice::unplug)
   std::cerr << "emulate urg: " << s.model.requests << " requests, " << s.model.scan_blocks

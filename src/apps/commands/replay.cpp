@@ -19,9 +19,6 @@
 
 namespace {
 
-std::atomic<bool> g_replay_stop{false};
-extern "C" void on_replay_stop(int) { g_replay_stop.store(true); }
-
 struct ReplayOptions {
   std::string dir;
   std::string console = "127.0.0.1:0";
@@ -86,13 +83,13 @@ int run_replay(const ReplayOptions& o) {
     std::cerr << me << ": --console " << o.console << ": " << e.what() << "\n";
     return kExitCantCreate;
   }
-  eyecontact::apps::on_stop_signals(on_replay_stop);
+  const eyecontact::apps::StopSignals stop_signals;
   server->start();
   std::cerr << me << ": " << o.dir << ": " << records << " records over " << duration << " s"
             << (skipped ? ", " + std::to_string(skipped) + " lines skipped (not whole records)" : "")
             << "; " << scans_note << "\n"
             << me << ": console: " << server->url() << "\n";
-  while (!g_replay_stop.load()) clock.sleep_until(clock.now() + std::chrono::milliseconds(100));
+  while (!stop_signals.stopped()) clock.sleep_until(clock.now() + std::chrono::milliseconds(100));
   server->stop();
   return 0;
 }
