@@ -58,6 +58,32 @@ cv::Rect2f map_box(const cv::Rect2f& b, BoxMap m) {
   return {cx - 0.5f * side, cy - 0.5f * side, side, side};
 }
 
+// Where dlib's box sits around dlib's own fit of a face: the centroid of the inner points (brows,
+// nose, eyes, mouth: 17–67) at (0.497, 0.517) of the box, and the box's side 1.19 × the distance
+// from the brows' middle to the chin (yaw changes it little). Measured on frontal renders of the
+// packaged portraits (docs/vision.md, "Rendered benchmark").
+constexpr float kInnerCentroidX = 0.497f, kInnerCentroidY = 0.517f, kSidePerBrowChin = 1.19f;
+constexpr float kRefitOffCentre = 0.04f;
+
+cv::Point2f inner_centroid(const std::array<cv::Point2f, 68>& l) {
+  cv::Point2f c(0, 0);
+  for (int i = 17; i < 68; ++i) c += l[static_cast<std::size_t>(i)];
+  return c * (1.0f / 51.0f);
+}
+// The box dlib's convention puts around this fit.
+cv::Rect2f box_around(const std::array<cv::Point2f, 68>& l) {
+  const cv::Point2f c = inner_centroid(l);
+  const cv::Point2f brow = 0.5f * (l[19] + l[24]);
+  const float side = kSidePerBrowChin * static_cast<float>(cv::norm(l[8] - brow));
+  return {c.x - kInnerCentroidX * side, c.y - kInnerCentroidY * side, side, side};
+}
+// How far a fit sits from where its box expects it, in box sides.
+float off_centre(const std::array<cv::Point2f, 68>& l, const cv::Rect2f& box) {
+  const cv::Point2f c = inner_centroid(l);
+  return std::max(std::abs((c.x - box.x) / box.width - kInnerCentroidX),
+                  std::abs((c.y - box.y) / box.height - kInnerCentroidY));
+}
+
 // How much a PnP fit can be trusted from its reprojection error, relative to the face size.
 double fit_quality(double reprojection_px, double face_px) {
   const double r = reprojection_px / std::max(1.0, 0.05 * face_px);
@@ -147,7 +173,14 @@ FaceResult FaceAnalyzer::analyze_face(const cv::Mat& gray, const FaceBox& face,
   r.detection = face;
   const double face_px = 0.5 * (face.box.width + face.box.height);
   if (landmarker_) {
-    r.landmarks = landmarker_->fit(gray, landmark_box(face), image_roll(face));
+    cv::Rect2f box = landmark_box(face);
+    r.landmarks = landmarker_->fit(gray, box, image_roll(face));
+    // A detector box off the features (a turned head: the box takes in the side of the head)
+    // leaves the fit between the two; fit again in the box the fit itself implies, up to twice.
+    for (int pass = 0; pass < 2 && off_centre(r.landmarks, box) > kRefitOffCentre; ++pass) {
+      box = box_around(r.landmarks);
+      r.landmarks = landmarker_->fit(gray, box, image_roll(face));
+    }
     r.has_landmarks = true;
     r.pose = solve_pose_68(r.landmarks, k);
   }

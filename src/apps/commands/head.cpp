@@ -27,6 +27,7 @@
 #include "eyecontact/media/media.hpp"
 #include "eyecontact/vision/face_analyzer.hpp"
 #include "eyecontact/vision/head_tracker.hpp"
+#include "head_benchmark.hpp"
 #include "registry.hpp"
 #include "tool_config.hpp"
 
@@ -218,11 +219,43 @@ int run_head(const HeadOptions& o) {
 
 EYECONTACT_COMMAND(add_head) {
   static HeadOptions o;
+  static eyecontact::apps::HeadBenchmarkOptions b;
   auto* cmd = root.add_subcommand(
       "head", "find faces and head poses in images or videos (HDTM/FDM pipeline)");
-  cmd->add_option("IMAGE_OR_VIDEO", o.inputs,
-                  "images, videos, or image sequences (printf pattern, e.g. img/%04d.png)")
-      ->required();
+  auto* inputs = cmd->add_option(
+      "IMAGE_OR_VIDEO", o.inputs,
+      "images, videos, or image sequences (printf pattern, e.g. img/%04d.png)");
+  auto* benchmark = cmd->add_option(
+      "--benchmark", b.kind,
+      "rendered: the single-frame head pose against exact truth on rendered heads, per 5° of "
+      "true yaw (docs/vision.md); with --json one object {bins: [{yaw_deg, n, detected, "
+      "mae_yaw_deg, mae_pitch_deg, mae_roll_deg, correct_side, …}], summary}");
+  benchmark->check(CLI::IsMember({"rendered"}))->excludes(inputs);
+  cmd->add_option("--detector", b.detector, "with --benchmark: the detector (default vision.detector)")
+      ->check(CLI::IsMember({"blazeface", "haar", "lbp"}))
+      ->needs(benchmark);
+  cmd->add_flag("--quick", b.quick,
+                "with --benchmark: a coarse grid (yaw every 15°, pitch −15/0/15°, roll 0, 1 and 2 m)")
+      ->needs(benchmark);
+  cmd->add_option("--textures", b.textures, "with --benchmark: how many portraits (default 3)")
+      ->check(CLI::Range(1, 16))
+      ->needs(benchmark);
+  cmd->add_option("--portrait", b.portraits,
+                  "with --benchmark: a portrait to texture the head with, instead of the packaged "
+                  "ones (repeatable)")
+      ->check(CLI::ExistingFile)
+      ->needs(benchmark);
+  cmd->add_option("--jobs", b.jobs, "with --benchmark: worker threads (default: one per core)")
+      ->check(CLI::Range(1, 64))
+      ->needs(benchmark);
+  cmd->add_option("--seed", b.seed, "with --benchmark: the looks' and placements' seed")
+      ->needs(benchmark);
+  cmd->add_option("--save-frames", b.save_frames,
+                  "with --benchmark: write some rendered frames as PNG into this folder")
+      ->needs(benchmark);
+  cmd->add_option("--save-every", b.save_every, "with --save-frames: every Nth frame (default 97)")
+      ->check(CLI::Range(1, 1000000))
+      ->needs(benchmark);
   cmd->add_option("--config", o.config,
                   "YAML config (the vision section); default: the embedded robot config");
   cmd->add_flag("--json", o.json,
@@ -243,5 +276,16 @@ EYECONTACT_COMMAND(add_head) {
       "The head of a video is in the room frame (frames.camera, vision.camera.pitch_deg).\n"
       "Exit codes: 0 ok; 1 an input cannot be read; 2 bad command line; 78 config error; 79 a "
       "model file is missing (run tools/fetch-models).");
-  cmd->callback([&ctx] { ctx.exit_code = run_head(o); });
+  cmd->callback([&ctx, benchmark, inputs] {
+    if (benchmark->count() > 0) {
+      b.config = o.config;
+      b.json = o.json;
+      ctx.exit_code = eyecontact::apps::run_head_benchmark(b);
+    } else if (inputs->count() == 0) {
+      std::cerr << "eyecontact head: give IMAGE_OR_VIDEO... or --benchmark rendered (--help)\n";
+      ctx.exit_code = eyecontact::kExitUsage;
+    } else {
+      ctx.exit_code = run_head(o);
+    }
+  });
 }

@@ -8,7 +8,8 @@ eyecontact_test(test_sim
     ${CMAKE_CURRENT_SOURCE_DIR}/test_params.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_perception.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_rigs.cpp
-  DEPENDS eyecontact::sim eyecontact::tracking
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_head_renderer.cpp
+  DEPENDS eyecontact::sim eyecontact::tracking opencv_calib3d
   TIMEOUT 300)
 
 # Its own binary: it replaces the global operator new.

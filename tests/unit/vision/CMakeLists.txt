@@ -13,7 +13,8 @@ eyecontact_test(test_vision
     ${CMAKE_CURRENT_SOURCE_DIR}/test_model_paths.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_vision_recall.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_media.cpp
-  DEPENDS eyecontact::vision opencv_imgcodecs opencv_videoio
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_rendered_head.cpp
+  DEPENDS eyecontact::vision eyecontact::sim opencv_imgcodecs opencv_videoio
   TIMEOUT 300)
 # A media plugin with another ABI number, which test_media's loader test must refuse.
 add_library(test_media_wrong_abi MODULE ${CMAKE_CURRENT_SOURCE_DIR}/wrong_abi_media.cpp)
