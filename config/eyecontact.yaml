@@ -187,6 +187,10 @@ behaviour:                # the eye-contact state machine (ECM, paper §4.3, §6
 sim:                      # used only with --sim
   seed: 1                 # 0 … 2^63-1: the same seed gives the same session
   situation: NPFOV        # CFOV | NPFOV | FPFOV | OFOV: what the virtual participant attends to
+  camera: model           # model | rendered: the simulated cameras. model: pose-level (the head
+                          # tracker's error process, the FDM's geometry); rendered: the
+                          # participant's head drawn each frame from a packaged portrait, and
+                          # the robot's real HDTM and FDM run on the images (docs/vision.md)
   person: {x_m: 1.2, y_m: 0.0, yaw_deg: 180}   # the participant's seat: position and the
                                                # direction the seated person faces
   static_head: {x_m: 0.79, y_m: -1.13, yaw_deg: 0}  # the static robot head (SR, paper §6.2)

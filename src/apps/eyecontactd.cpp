@@ -131,10 +131,11 @@ int main(int argc, char** argv) {
   auto* camera_opt = app.add_option("--camera", camera,
                                     "head input from this camera (vision.camera.device, "
                                     "vision.source camera): V4L2 device, index, video file; none: "
-                                    "no head input (vision.source none)")
+                                    "no head input (vision.source none). With --sim: rendered "
+                                    "(sim.camera: the participant's head drawn each frame, the "
+                                    "real HDTM and FDM on the images) or model (pose-level)")
                          ->check(CLI::Validator(camera_check, ""))
-                         ->type_name("DEVICE|FILE|none")
-                         ->excludes(sim);
+                         ->type_name("DEVICE|FILE|none|rendered");
   app.add_option("--head-udp", head_udp,
                  "head input from UDP datagrams on this port (vision.source udp, vision.udp.port)")
       ->check(CLI::Range(1, 65535))

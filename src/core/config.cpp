@@ -32,6 +32,8 @@ constexpr std::array<std::pair<std::string_view, Situation>, 4> kScriptedSituati
     {"OFOV", Situation::OFOV}}};
 constexpr std::array<std::pair<std::string_view, bool>, 2> kPtuStepModes{{
     {"full", true}, {"half", false}}};
+constexpr std::array<std::pair<std::string_view, SimCamera>, 2> kSimCameras{{
+    {"model", SimCamera::kModel}, {"rendered", SimCamera::kRendered}}};
 constexpr std::array<std::pair<std::string_view, HeadInput>, 3> kHeadInputs{{
     {"camera", HeadInput::kCamera}, {"udp", HeadInput::kUdp}, {"none", HeadInput::kNone}}};
 constexpr std::array<std::pair<std::string_view, FaceDetectorKind>, 3> kFaceDetectors{{
@@ -481,6 +483,9 @@ void describe(V& v, Config& c) {
               "random seed: the same seed gives the same session");
     v.choice("situation", c.sim.situation, kScriptedSituations,
              "painting group the virtual participant attends to");
+    v.choice("camera", c.sim.camera, kSimCameras,
+             "the simulated cameras: model (pose-level) or rendered (the participant's head drawn "
+             "each frame; the real HDTM and FDM run on the images)");
     pose2(v, "person", c.sim.person,
           "the participant's seat: position and the direction the seated person faces");
     pose2(v, "static_head", c.sim.static_head, "the static robot head (SR, paper §6.2)");

@@ -85,8 +85,17 @@ Config effective_config(const DaemonOptions& o, std::string* source_name) {
                           check_device_port(*o.laser_port));
   if (o.ptu_port) check("--ptu-port", "devices.ptu.port", *o.ptu_port,
                         check_device_port(*o.ptu_port));
-  if (o.camera) check("--camera", "vision.camera.device", *o.camera,
-                      o.camera->empty() ? "must not be empty" : "");
+  if (o.camera && o.sim)
+    check("--camera", "sim.camera", *o.camera,
+          *o.camera == "rendered" || *o.camera == "model"
+              ? ""
+              : "with --sim: allowed: rendered (the participant's head drawn, the real HDTM and "
+                "FDM on the images), model (pose-level)");
+  else if (o.camera)
+    check("--camera", "vision.camera.device", *o.camera,
+          o.camera->empty()            ? "must not be empty"
+          : *o.camera == "rendered"    ? "rendered is the simulated lab's camera: give --sim"
+                                       : "");
   if (o.head_udp_port)
     check("--head-udp", "vision.udp.port", std::to_string(*o.head_udp_port),
           *o.head_udp_port < 1 || *o.head_udp_port > 65535 ? "allowed: 1-65535" : "");
@@ -96,7 +105,9 @@ Config effective_config(const DaemonOptions& o, std::string* source_name) {
   if (!issues.empty()) throw ConfigError(std::move(issues));
   if (o.laser_port) c.devices.laser.port = *o.laser_port;
   if (o.ptu_port) c.devices.ptu.port = *o.ptu_port;
-  if (o.camera) {
+  if (o.camera && o.sim) {
+    c.sim.camera = *o.camera == "rendered" ? SimCamera::kRendered : SimCamera::kModel;
+  } else if (o.camera) {
     if (*o.camera == "none") {
       c.vision.source = HeadInput::kNone;
     } else {
@@ -118,6 +129,7 @@ namespace {
 // Whether a session with this config uses OpenCV's camera, window or video code (the media
 // plugin): real cameras (a simulated session's camera is a pose-level model), eyes.avi, a display.
 bool session_needs_media(const Config& cfg, bool simulated) {
+  if (simulated && cfg.sim.camera == SimCamera::kRendered) return true;  // the portraits
   const bool cameras = !simulated && (cfg.vision.source == HeadInput::kCamera ||
                                       cfg.vision.fdm.device != "none");
   return cameras || cfg.output.eyes.record_video || cfg.output.eyes.display != "none";

@@ -5,6 +5,6 @@
 # names (one concept, one name); runtime for the Rig seam.
 eyecontact_module(sim
   SOURCES room.cpp participant.cpp sensors.cpp fault_plan.cpp lab.cpp perception.cpp sim_world.cpp
-          fault_injector.cpp emulated_rig.cpp lockstep_rig.cpp head_renderer.cpp head_benchmark.cpp
+          fault_injector.cpp emulated_rig.cpp lockstep_rig.cpp head_renderer.cpp head_benchmark.cpp rendered_cameras.cpp
   DEPENDS eyecontact::core eyecontact::devices eyecontact::behaviour eyecontact::vision
           eyecontact::runtime)

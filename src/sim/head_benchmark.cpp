@@ -17,6 +17,16 @@ HeadBenchmarkGrid::HeadBenchmarkGrid() {
   for (int y = -90; y <= 90; y += 5) yaw_deg.push_back(y);
 }
 
+const std::vector<std::pair<std::string, std::string>>& packaged_portraits() {
+  static const std::vector<std::pair<std::string, std::string>> p = {
+      {"grace_hopper", "/usr/share/matplotlib/mpl-data/sample_data/grace_hopper.jpg"},
+      {"astronaut", "/usr/lib/python3/dist-packages/skimage/data/astronaut.png"},
+      {"helen_227943776", "/usr/share/doc/opencv-doc/opencv4/html/227943776_1.jpg"},
+      {"helen_230501201", "/usr/share/doc/opencv-doc/opencv4/html/230501201_1.jpg"},
+  };
+  return p;
+}
+
 HeadEstimator hdtm_estimator(vision::FaceAnalyzer& analyzer) {
   return [&analyzer](const cv::Mat& img,
                      const vision::CameraIntrinsics& k) -> std::optional<vision::HeadPose> {

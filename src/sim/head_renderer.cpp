@@ -328,6 +328,7 @@ RenderLook RenderLook::random(std::uint64_t seed) {
   l.blur_sigma_px = 1.2 * rng.uniform();
   l.noise_sigma = 1.0 + 4.0 * rng.uniform();
   l.seed = splitmix64(seed + 1);
+  l.noise_seed = splitmix64(seed + 2);
   return l;
 }
 
@@ -537,7 +538,7 @@ void HeadRenderer::render(const FaceTexture& tex, const Eigen::Matrix3d& r,
   if (look.blur_sigma_px > 0.05) cv::GaussianBlur(color_, color_, cv::Size(0, 0), look.blur_sigma_px);
   if (look.noise_sigma > 0.0) {
     noise_.create(height_, width_);
-    cv::RNG rng(look.seed ^ 0x4E4F495345ull);
+    cv::RNG rng(look.noise_seed ^ 0x4E4F495345ull);
     rng.fill(noise_, cv::RNG::NORMAL, cv::Scalar::all(0.0), cv::Scalar::all(look.noise_sigma));
     color_ += noise_;
   }

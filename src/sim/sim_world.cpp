@@ -6,6 +6,7 @@
 #include <string>
 
 #include "eyecontact/core/record.hpp"
+#include "eyecontact/sim/rendered_cameras.hpp"
 #include "eyecontact/vision/head_tracker.hpp"
 
 namespace eyecontact {
@@ -19,7 +20,12 @@ SimWorld::SimWorld(const Config& config, SharedScene& scene, Clock& clock)
       scene_params_(sim::LaserSceneParams::from_config(config)),
       scene_(scene),
       clock_(clock),
-      frame_(from_seconds(1.0 / config.loop.rate_hz)) {}
+      frame_(from_seconds(1.0 / config.loop.rate_hz)) {
+  if (config.sim.camera == SimCamera::kRendered)
+    rendered_ = std::make_unique<sim::RenderedCameras>(config, config.sim.seed);
+}
+
+SimWorld::~SimWorld() = default;
 
 void SimWorld::attach(LatestBox<SpeechHeard>& speech, LatestBox<EyesShown>& eyes,
                       LatestBox<GazeObservation>& gaze, RecordSink* records, Nanos origin) {
@@ -71,13 +77,25 @@ bool SimWorld::read(HeadObservation& out, std::chrono::milliseconds timeout) {
   if (gaze_ != nullptr) {
     GazeObservation g;
     g.stamp = stamp;
-    g.crossing = fdm_.frontal_face(truth, head.pan_rad);
+    if (rendered_) {
+      const Pose2 cam = fdm_.forehead_camera_pose(head.pan_rad);
+      g.crossing = rendered_->forehead_camera(
+          truth, Pose3::from_ypr(Eigen::Vector3d(cam.x_m, cam.y_m, room_.params().robot_head_height_m),
+                                 cam.yaw_rad, 0.0, 0.0));
+    } else {
+      g.crossing = fdm_.frontal_face(truth, head.pan_rad);
+    }
     g.confidence = g.crossing ? 1.0 : 0.0;
     gaze_->publish(g);
   }
   if (records_ != nullptr && frames_++ % 3 == 0) {
     Record r = sim::make_truth_record(to_seconds(stamp - origin_), truth);
     records_->submit(r);
+  }
+  if (rendered_) {
+    // The robot's own HDTM on the rendered frame: its observation, as the camera thread's.
+    out = rendered_->person_camera(truth, stamp);
+    return true;
   }
   const HeadObservation seen = head_sensor_.observe(truth, stamp, dt_s);
   vision::HeadDatagram d;

@@ -276,8 +276,12 @@ struct SimHeadTrackerConfig {
   double lost_beyond_rad = deg_to_rad(90.0);  // |yaw| relative to the camera beyond: lost
 };
 
+// The simulated cameras: the pose-level models (the head tracker's error process, the FDM's
+// geometry), or the participant's head rendered and the real HDTM and FDM run on the images.
+enum class SimCamera { kModel, kRendered };
 struct SimConfig {
   std::uint64_t seed = 1;
+  SimCamera camera = SimCamera::kModel;
   Situation situation = Situation::NPFOV;  // which painting group the participant attends to
   // The participant's seat: position and the direction the seated person faces.
   Pose2 person{1.2, 0.0, kPi};

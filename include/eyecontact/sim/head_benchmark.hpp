@@ -14,6 +14,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -68,6 +69,10 @@ struct HeadBenchmarkSummary {
 // What the pipeline reports for one frame: the target face's pose, if any.
 using HeadEstimator =
     std::function<std::optional<vision::HeadPose>(const cv::Mat&, const vision::CameraIntrinsics&)>;
+
+// Portraits Debian packages (tools/install-deps installs them), by name and path: near-frontal
+// faces of different people, lighting and size, the rendered heads' textures.
+const std::vector<std::pair<std::string, std::string>>& packaged_portraits();
 
 // The HDTM's single-frame path: FaceAnalyzer::analyze on the whole frame, the largest face; when
 // there is none and the profile fallback is on, the profile cascade on the whole frame.

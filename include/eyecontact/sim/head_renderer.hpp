@@ -74,7 +74,8 @@ struct RenderLook {
   double ambient = 1.0, diffuse = 0.0;       // shade = ambient + diffuse·max(0, n·l)
   double blur_sigma_px = 0.0;
   double noise_sigma = 0.0;                  // sensor noise, grey levels (SD)
-  std::uint64_t seed = 0;                    // background boxes and noise
+  std::uint64_t seed = 0;                    // background boxes
+  std::uint64_t noise_seed = 0;              // sensor noise (a video: one per frame)
 
   // Flat: the texture as it is, plain background, no blur, no noise (exact tests).
   static RenderLook flat();

@@ -54,9 +54,16 @@ struct PanReading {
 };
 using PtuView = std::function<PanReading(Nanos now)>;
 
+namespace sim {
+class RenderedCameras;
+}
+
 class SimWorld final : public HeadSource {
  public:
+  // With sim.camera rendered, loads the vision models and a portrait (vision::ModelError,
+  // std::runtime_error).
   SimWorld(const Config& config, SharedScene& scene, Clock& clock);
+  ~SimWorld() override;
   // The lab's PTU (before the threads start); without one the head stays at pan zero.
   void watch_ptu(PtuView view) { ptu_view_ = std::move(view); }
   // Before the threads start: what the speaker and the eye display report, where to publish
@@ -74,6 +81,7 @@ class SimWorld final : public HeadSource {
   sim::VirtualParticipant participant_;
   sim::HeadSensor head_sensor_;
   sim::FdmModel fdm_;
+  std::unique_ptr<sim::RenderedCameras> rendered_;  // sim.camera: rendered
   // The head tracker's view reaches the daemon as an external tracker's does: as ECHEAD
   // datagrams through the receiver UdpHeadSource uses (in-process, so fast mode stays
   // deterministic).

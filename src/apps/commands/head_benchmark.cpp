@@ -33,18 +33,6 @@ double r3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
 }  // namespace
 
-const std::vector<std::pair<std::string, std::string>>& packaged_portraits() {
-  // Portraits Debian packages (tools/install-deps installs them): near-frontal faces of
-  // different people, lighting and size.
-  static const std::vector<std::pair<std::string, std::string>> p = {
-      {"grace_hopper", "/usr/share/matplotlib/mpl-data/sample_data/grace_hopper.jpg"},
-      {"astronaut", "/usr/lib/python3/dist-packages/skimage/data/astronaut.png"},
-      {"helen_227943776", "/usr/share/doc/opencv-doc/opencv4/html/227943776_1.jpg"},
-      {"helen_230501201", "/usr/share/doc/opencv-doc/opencv4/html/230501201_1.jpg"},
-  };
-  return p;
-}
-
 int run_head_benchmark(const HeadBenchmarkOptions& o) {
   const std::string me = "eyecontact head --benchmark";
   if (o.kind != "rendered") {
@@ -85,7 +73,7 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
   std::vector<std::pair<std::string, std::string>> sources;
   for (const std::string& f : o.portraits)
     sources.emplace_back(std::filesystem::path(f).stem().string(), f);
-  if (sources.empty()) sources = packaged_portraits();
+  if (sources.empty()) sources = sim::packaged_portraits();
   std::vector<sim::FaceTexture> textures;
   for (const auto& [name, path] : sources) {
     if (static_cast<int>(textures.size()) >= o.textures) break;

@@ -22,9 +22,6 @@ struct HeadBenchmarkOptions {
   int save_every = 97;
 };
 
-// The portraits Debian packages, by name and path.
-const std::vector<std::pair<std::string, std::string>>& packaged_portraits();
-
 int run_head_benchmark(const HeadBenchmarkOptions& o);
 
 }  // namespace eyecontact::apps

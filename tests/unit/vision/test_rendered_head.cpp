@@ -10,6 +10,8 @@
 
 #include "eyecontact/sim/head_benchmark.hpp"
 #include "eyecontact/sim/head_renderer.hpp"
+#include "eyecontact/sim/rendered_cameras.hpp"
+#include "eyecontact/core/embedded_configs.hpp"
 #include "eyecontact/vision/face_analyzer.hpp"
 #include "eyecontact/vision/head_pose.hpp"
 #include "photos.hpp"
@@ -69,6 +71,43 @@ TEST_F(RenderedHead, DiagnoseLandmarks) {
                                (p.head_m - sim::FaceMesh::vertex_head_m(v)).norm());
     }
   }
+}
+
+// The simulated lab's rendered cameras: the person camera's HDTM finds the seated participant's
+// head where it is; the forehead camera's FDM sees a frontal face when the participant looks at
+// MR, and none when they look at a painting.
+TEST(RenderedCameras, TheRealHdtmAndFdmSeeTheRenderedParticipant) {
+  const Config c = parse_config(embedded::kSimYaml, std::string(embedded::kSimName));
+  sim::RenderedCameras cams(c, 1);
+  sim::ParticipantState p;
+  p.head_x_m = c.sim.person.x_m;
+  p.head_y_m = c.sim.person.y_m;
+  p.head_z_m = c.frames.camera_height_m;
+  const Pose2& mr = c.frames.robot_head;
+  // MR's pan frame turned toward the participant; the forehead camera on it.
+  const double to_person = std::atan2(p.head_y_m - mr.y_m, p.head_x_m - mr.x_m);
+  const Pose3 forehead = Pose3::from_ypr(Eigen::Vector3d(mr.x_m, mr.y_m, c.frames.robot_head_height_m),
+                                         to_person, 0.0, 0.0);
+  // Looking at MR.
+  p.head_yaw_rad = std::atan2(mr.y_m - p.head_y_m, mr.x_m - p.head_x_m);
+  p.head_pitch_rad = 0.0;
+  EXPECT_TRUE(cams.forehead_camera(p, forehead));
+  // Looking at the person camera (frames.camera), 40° to the side of MR, and up 10°.
+  p.head_yaw_rad = kPi;
+  p.head_pitch_rad = deg_to_rad(10.0);
+  EXPECT_FALSE(cams.forehead_camera(p, forehead));
+  HeadObservation o;
+  for (int i = 0; i < 10; ++i) o = cams.person_camera(p, from_seconds(i / 30.0));
+  ASSERT_TRUE(o.visible);
+  EXPECT_NEAR(rad_to_deg(angle_diff(o.yaw_rad, p.head_yaw_rad)), 0.0, 6.0);
+  // The rendered benchmark's frontal pitch bias at this distance is +5–7° (docs/vision.md).
+  EXPECT_NEAR(rad_to_deg(o.pitch_rad - p.head_pitch_rad), 0.0, 9.0);
+  // The head's place: the eyes, within a few centimetres (the model origin's offset removed).
+  const Eigen::Vector3d eyes =
+      Eigen::Vector3d(o.x_m, o.y_m, o.z_m) +
+      Pose3::from_ypr(Eigen::Vector3d::Zero(), o.yaw_rad, o.pitch_rad, 0.0).transform.linear() *
+          sim::eyes_in_head_frame_m();
+  EXPECT_LT((eyes - p.head_position()).norm(), 0.08);
 }
 
 }  // namespace
