@@ -63,7 +63,7 @@ struct MeshTables {
   std::vector<Eigen::Vector3d> normal_head;
   std::vector<int> mirror;
   std::array<int, 68> landmark{};
-  // The head (ellipsoid) and neck (cylinder) in mesh coordinates (cm).
+  // The head (ellipsoid) in mesh coordinates (cm); the neck is a cylinder behind the jaw.
   Eigen::Vector3d skull_centre{0.0, 0.8, -3.6};
   Eigen::Vector3d skull_axes{7.3, 10.2, 9.6};
 
@@ -409,9 +409,9 @@ void HeadRenderer::draw_quadric(const FaceTexture& tex, const Eigen::Matrix3d& r
   const Eigen::Matrix3d head_to_mesh = (Eigen::Matrix3d() << 0, 1, 0, 0, 0, 1, 1, 0, 0).finished();
   const Eigen::Matrix3d body_to_mesh = head_to_mesh * r.transpose() * 100.0;
   const Eigen::Vector3d origin = body_to_mesh * (-t);
-  // Shape: the skull ellipsoid, or the neck's cylinder (axis along y, x = 0, z = −3 cm).
-  const Eigen::Vector3d c = neck ? Eigen::Vector3d(0.0, -13.5, -3.0) : m.skull_centre;
-  const Eigen::Vector3d ax = neck ? Eigen::Vector3d(5.2, 8.5, 5.2) : m.skull_axes;
+  // Shape: the skull ellipsoid, or the neck's cylinder (axis along y, x = 0, z = −4.5 cm).
+  const Eigen::Vector3d c = neck ? Eigen::Vector3d(0.0, -14.0, -4.5) : m.skull_centre;
+  const Eigen::Vector3d ax = neck ? Eigen::Vector3d(4.6, 8.5, 4.6) : m.skull_axes;
   // Screen bounding box from the shape's box corners.
   double x0 = width_, y0 = height_, x1 = -1, y1 = -1;
   const Eigen::Matrix3d mesh_to_body = body_to_mesh.inverse();

@@ -87,8 +87,9 @@ bool RenderedCameras::forehead_camera(const ParticipantState& truth, const Pose3
   if (t.x() <= 0.05) return false;  // behind the camera
   forehead_look_.noise_seed = splitmix64(seed_ + 2 * frames_ + 1);
   forehead_renderer_.render(texture_, r, t, forehead_look_, forehead_frame_);
-  for (const vision::FaceResult& f : fdm_->analyze(forehead_frame_, forehead_k_))
+  for (const vision::FaceResult& f : fdm_->analyze(forehead_frame_, forehead_k_)) {
     if (f.frontal) return true;
+  }
   return false;
 }
 

@@ -63,7 +63,10 @@ cv::Rect2f map_box(const cv::Rect2f& b, BoxMap m) {
 // from the brows' middle to the chin (yaw changes it little). Measured on frontal renders of the
 // packaged portraits (docs/vision.md, "Rendered benchmark").
 constexpr float kInnerCentroidX = 0.497f, kInnerCentroidY = 0.517f, kSidePerBrowChin = 1.19f;
-constexpr float kRefitOffCentre = 0.04f;
+constexpr float kRefitOffCentre = 0.08f;
+constexpr float kFineTileScore = 0.8f;
+// How much further round the keypoints must put a head than the 68-point fit (wide yaw).
+const double kWideYawMargin = deg_to_rad(15.0);
 
 cv::Point2f inner_centroid(const std::array<cv::Point2f, 68>& l) {
   cv::Point2f c(0, 0);
@@ -195,6 +198,18 @@ FaceResult FaceAnalyzer::analyze_face(const cv::Mat& gray, const FaceBox& face,
       q = 0.4;
     }
   }
+  // Wide yaw: beyond ~45° the 68-point model, trained on faces within about that range, pulls
+  // its fit back toward frontal (on rendered heads at 80° its yaw reads 30–40°), while the
+  // detector's six keypoints (eyes, nose, mouth, ears) keep their geometry. When they put the head
+  // beyond the wide-yaw limit and further round than the fit does, their pose is the better one.
+  if (r.pose.quality == PoseQuality::kFine && face.has_keypoints) {
+    const HeadPose kp = solve_pose_keypoints(face.keypoints, k);
+    if (kp.quality != PoseQuality::kNone && std::abs(kp.yaw_rad) > options_.wide_yaw_rad &&
+        std::abs(kp.yaw_rad) > std::abs(r.pose.yaw_rad) + kWideYawMargin) {
+      r.pose = kp;
+      q = 0.4;
+    }
+  }
   if (r.pose.quality == PoseQuality::kFine && std::abs(r.pose.yaw_rad) > options_.wide_yaw_rad) {
     r.pose.quality = PoseQuality::kCoarse;  // the 68-point fit degrades beyond ~45° (docs/vision.md)
     q *= 0.5;
@@ -216,26 +231,38 @@ std::vector<FaceBox> FaceAnalyzer::search(const cv::Mat& image) {
   std::vector<FaceBox> boxes = detector_->detect(image, whole);
   if (!boxes.empty() || !detector_->wants_tiles()) return boxes;
   // Small faces vanish in a 128×128 letterbox of the whole frame: overlapping square tiles of
-  // 60% of the short side (3×2 on 640×480), at least a quarter overlap.
-  const int side = std::max(64, static_cast<int>(0.6 * std::min(image.cols, image.rows)));
-  const auto starts = [side](int extent) {
-    std::vector<int> s;
-    if (extent <= side) return std::vector<int>{0};
-    const int n = static_cast<int>(std::ceil(static_cast<double>(extent - side) / (0.75 * side))) + 1;
-    for (int i = 0; i < n; ++i) s.push_back((extent - side) * i / (n - 1));
-    return s;
-  };
-  for (int y : starts(image.rows))
-    for (int x : starts(image.cols))
-      for (const FaceBox& f : detector_->detect(image, cv::Rect(x, y, side, side) & whole)) {
-        bool dup = false;
-        for (FaceBox& g : boxes)
-          if (iou(f.box, g.box) > 0.3f) {
-            dup = true;
-            if (f.score > g.score) g = f;
-          }
-        if (!dup) boxes.push_back(f);
-      }
+  // 60% of the short side (3×2 on 640×480), at least a quarter overlap; still nothing, tiles of
+  // 30% (144 px on 640×480: 6×4), where a face of 35–50 px (2–3 m from the lab camera) fills
+  // the quarter of the tile BlazeFace's short-range model needs. The fine tiles see more of what
+  // only looks like a face (on the face-free images a score of 0.78–0.82 at 23–38 px), so there
+  // a face must be vision.min_face_px wide and score at least kFineTileScore.
+  for (const double share : {0.6, 0.3}) {
+    const bool fine = share < 0.5;
+    const int side = std::max(64, static_cast<int>(share * std::min(image.cols, image.rows)));
+    const auto starts = [side](int extent) {
+      std::vector<int> s;
+      if (extent <= side) return std::vector<int>{0};
+      const int n =
+          static_cast<int>(std::ceil(static_cast<double>(extent - side) / (0.75 * side))) + 1;
+      for (int i = 0; i < n; ++i) s.push_back((extent - side) * i / (n - 1));
+      return s;
+    };
+    for (int y : starts(image.rows))
+      for (int x : starts(image.cols))
+        for (const FaceBox& f : detector_->detect(image, cv::Rect(x, y, side, side) & whole)) {
+          if (fine && (f.score < kFineTileScore ||
+                       std::min(f.box.width, f.box.height) < static_cast<float>(options_.min_face_px)))
+            continue;
+          bool dup = false;
+          for (FaceBox& g : boxes)
+            if (iou(f.box, g.box) > 0.3f) {
+              dup = true;
+              if (f.score > g.score) g = f;
+            }
+          if (!dup) boxes.push_back(f);
+        }
+    if (!boxes.empty()) break;
+  }
   return boxes;
 }
 
