@@ -49,12 +49,15 @@ Examples:
   eyecontactd --ptu-port none --camera none         a robot session with the laser only
   eyecontactd --head-udp 5005 --laser-port /dev/ttyACM0   head poses from another tracker
   eyecontactd --sim --console 8080                  watch it in a browser (URL on stderr)
+  eyecontactd --sim --camera rendered               the robot's own vision code on rendered
+                                                    frames of the virtual participant
   eyecontactd --sim --sim-fault laser:unplug@70+2 --sim-fault ptu:silence@80+3
                                                     rehearse device faults in simulation
 
 Device flags (--laser-port, --ptu-port, --camera, --head-udp) override the config for this run
-and are not allowed with --sim, whose devices are emulated. A device set to none is disabled:
-its thread idles and nothing is faked.)";
+and are not allowed with --sim, whose devices are emulated (except --camera rendered or model:
+the simulated lab's cameras, sim.camera). A device set to none is disabled: its thread idles and
+nothing is faked.)";
 
 }  // namespace
 
@@ -173,6 +176,12 @@ int main(int argc, char** argv) {
   if (app.count("--laser-port")) o.laser_port = laser_port;
   if (app.count("--ptu-port")) o.ptu_port = ptu_port;
   if (app.count("--camera")) o.camera = camera;
+  if (o.sim && o.camera && *o.camera != "rendered" && *o.camera != "model") {
+    std::cerr << "eyecontactd: --camera " << *o.camera
+              << ": with --sim the camera is the simulated lab's: rendered or model\n"
+                 "Try 'eyecontactd --help' for usage.\n";
+    return eyecontact::kExitUsage;
+  }
   if (app.count("--head-udp")) o.head_udp_port = head_udp;
   if (app.count("--console")) o.console = console;
 

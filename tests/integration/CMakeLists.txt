@@ -151,3 +151,12 @@ if(EYECONTACT_SANITIZE)
   target_compile_definitions(test_console_browser PRIVATE EYECONTACT_SLOW_BUILD=1)
 endif()
 add_dependencies(test_console_browser eyecontactd eyecontact)
+
+# `eyecontact head --benchmark rendered` (issue 20): the coarse grid on one portrait, one JSON
+# object whose bins carry every documented field.
+add_test(NAME eyecontact_head_benchmark_rendered
+         COMMAND $<TARGET_FILE:eyecontact> head --benchmark rendered --quick --textures 1 --jobs 1
+                 --json --config ${PROJECT_SOURCE_DIR}/tests/data/vision-defaults.yaml
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(eyecontact_head_benchmark_rendered PROPERTIES LABELS integration TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "^{\"benchmark\":\"rendered\",\"detector\":\"blazeface\",\"frames\":78,\"textures\":\\[\"grace_hopper\"\\],\"bins\":\\[{\"yaw_deg\":-90\\.0,\"n\":6,\"detected\":[0-9.]+,\"fine\":[0-9.]+,\"mae_yaw_deg\":[0-9.]+,\"mae_pitch_deg\":[0-9.]+,\"mae_roll_deg\":[0-9.]+,\"bias_yaw_deg\":[-0-9.]+,\"bias_pitch_deg\":[-0-9.]+,\"bias_roll_deg\":[-0-9.]+,\"correct_side\":[0-9.]+}.*{\"yaw_deg\":90\\.0,\"n\":6,[^]]*\\],\"summary\":{\"detected_within_45\":0\\.[89][0-9]*,")

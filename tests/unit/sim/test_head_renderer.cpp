@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "eyecontact/core/geometry.hpp"
+#include "eyecontact/sim/head_benchmark.hpp"
 #include "eyecontact/sim/head_renderer.hpp"
 #include "eyecontact/vision/head_pose.hpp"
 #include "eyecontact/vision/landmarks.hpp"
@@ -223,6 +224,63 @@ TEST(HeadRenderer, ALookIsAFunctionOfItsSeed) {
   r.render(t, pose.rotation, pose.position_m, RenderLook::random(12), c);
   EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
   EXPECT_GT(cv::norm(a, c, cv::NORM_L1), 0.0);
+}
+
+}  // namespace
+}  // namespace eyecontact::sim
+
+namespace eyecontact::sim {
+namespace {
+
+TEST(HeadBenchmark, BinsAndTheSummaryCountWhatTheyShould) {
+  std::vector<HeadBenchmarkSample> s;
+  const auto add = [&](double yaw, bool detected, double est_yaw, double est_pitch = 0.0) {
+    HeadBenchmarkSample x;
+    x.yaw_deg = yaw;
+    x.detected = detected;
+    x.quality = detected ? vision::PoseQuality::kFine : vision::PoseQuality::kNone;
+    x.est_yaw_deg = est_yaw;
+    x.est_pitch_deg = est_pitch;
+    s.push_back(x);
+  };
+  add(0, true, 2, 1);
+  add(0, true, -4, -3);
+  add(40, true, 37);
+  add(40, false, 0);
+  add(80, true, 70);
+  add(80, true, -10);   // the wrong side
+  add(-85, true, 179);  // errors wrap: 264° is −96°
+  const auto bins = HeadBenchmark::bins(s);
+  ASSERT_EQ(bins.size(), 4u);
+  EXPECT_EQ(bins[0].yaw_deg, -85.0);
+  EXPECT_NEAR(bins[0].mae_yaw_deg, 96.0, 1e-9);
+  EXPECT_EQ(bins[1].yaw_deg, 0.0);
+  EXPECT_EQ(bins[1].n, 2);
+  EXPECT_NEAR(bins[1].mae_yaw_deg, 3.0, 1e-9);
+  EXPECT_NEAR(bins[1].bias_yaw_deg, -1.0, 1e-9);
+  EXPECT_NEAR(bins[1].mae_pitch_deg, 2.0, 1e-9);
+  EXPECT_NEAR(bins[2].detected_rate(), 0.5, 1e-9);
+  EXPECT_NEAR(bins[2].mae_yaw_deg, 3.0, 1e-9);  // over the detected frames
+  EXPECT_NEAR(bins[2].correct_side(), 0.5, 1e-9);  // the undetected frame counts as wrong
+  EXPECT_NEAR(bins[3].correct_side(), 0.5, 1e-9);
+  const HeadBenchmarkSummary m = HeadBenchmark::summary(s);
+  EXPECT_NEAR(m.detected_45, 0.75, 1e-9);
+  EXPECT_NEAR(m.mae_yaw_45, 3.0, 1e-9);
+  EXPECT_NEAR(m.correct_side_beyond_75, 1.0 / 3.0, 1e-9);
+  EXPECT_NEAR(m.within_15_beyond_75, 1.0 / 3.0, 1e-9);
+  EXPECT_NEAR(m.mae_yaw_beyond_75, (10.0 + 90.0 + 96.0) / 3.0, 1e-9);
+}
+
+TEST(HeadBenchmark, AGridPointIsRenderedAtTheRequestedAngles) {
+  const HeadBenchmarkGrid g;
+  EXPECT_EQ(g.yaw_deg.size(), 37u);
+  EXPECT_EQ(g.frames(3), 37u * 5u * 3u * 3u * 3u);
+  const vision::HeadPose p = benchmark_pose(g, 35.0, -15.0, 20.0, 2.0, 99);
+  EXPECT_NEAR(rad_to_deg(p.yaw_rad), 35.0, 1e-9);
+  EXPECT_NEAR(rad_to_deg(p.pitch_rad), -15.0, 1e-9);
+  EXPECT_NEAR(rad_to_deg(p.roll_rad), 20.0, 1e-9);
+  EXPECT_NEAR(p.position_m.norm(), 2.0, 1e-9);
+  EXPECT_GT(p.position_m.x(), 1.9);  // near the optical axis
 }
 
 }  // namespace
