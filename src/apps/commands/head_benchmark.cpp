@@ -128,6 +128,14 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto bins = sim::HeadBenchmark::bins(samples);
   const sim::HeadBenchmarkSummary sum = sim::HeadBenchmark::summary(samples);
+  // The summary per distance (the face's size decides detection and landmark precision).
+  std::vector<std::pair<double, sim::HeadBenchmarkSummary>> by_distance;
+  for (const double d : grid.distance_m) {
+    std::vector<sim::HeadBenchmarkSample> at;
+    for (const auto& x : samples)
+      if (x.distance_m == d) at.push_back(x);
+    by_distance.emplace_back(d, sim::HeadBenchmark::summary(at));
+  }
   if (o.json) {
     nlohmann::ordered_json j;
     j["benchmark"] = "rendered";
@@ -158,6 +166,15 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
                     {"yaw_within_15_beyond_75", r3(sum.within_15_beyond_75)},
                     {"mae_yaw_beyond_75_deg", r2(sum.mae_yaw_beyond_75)},
                     {"seconds", r2(secs)}};
+    j["by_distance"] = nlohmann::ordered_json::array();
+    for (const auto& [d, m] : by_distance)
+      j["by_distance"].push_back({{"distance_m", d},
+                                  {"detected_within_45", r3(m.detected_45)},
+                                  {"mae_yaw_within_45_deg", r2(m.mae_yaw_45)},
+                                  {"mae_pitch_within_45_deg", r2(m.mae_pitch_45)},
+                                  {"mae_roll_within_45_deg", r2(m.mae_roll_45)},
+                                  {"mae_yaw_within_75_deg", r2(m.mae_yaw_75)},
+                                  {"correct_side_beyond_75", r3(m.correct_side_beyond_75)}});
     std::cout << j.dump() << "\n";
     return kExitOk;
   }
@@ -178,6 +195,12 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
       "{:.1f}% (target >= 95), yaw within 15 deg {:.1f}%, MAE yaw {:.2f} deg\n",
       100.0 * sum.detected_45, sum.mae_yaw_45, sum.mae_pitch_45, sum.mae_roll_45, sum.mae_yaw_75,
       100.0 * sum.correct_side_beyond_75, 100.0 * sum.within_15_beyond_75, sum.mae_yaw_beyond_75);
+  for (const auto& [d, m] : by_distance)
+    std::cout << fmt::format(
+        "at {:.1f} m: |yaw| <= 45 detected {:.1f}%, MAE yaw {:.2f} pitch {:.2f} roll {:.2f}; "
+        "|yaw| <= 75 MAE yaw {:.2f}; |yaw| > 75 correct side {:.1f}%\n",
+        d, 100.0 * m.detected_45, m.mae_yaw_45, m.mae_pitch_45, m.mae_roll_45, m.mae_yaw_75,
+        100.0 * m.correct_side_beyond_75);
   return kExitOk;
 }
 
