@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -32,8 +33,9 @@ constexpr std::array<std::pair<std::string_view, Situation>, 4> kScriptedSituati
     {"OFOV", Situation::OFOV}}};
 constexpr std::array<std::pair<std::string_view, bool>, 2> kPtuStepModes{{
     {"full", true}, {"half", false}}};
-constexpr std::array<std::pair<std::string_view, HeadInput>, 3> kHeadInputs{{
-    {"camera", HeadInput::kCamera}, {"udp", HeadInput::kUdp}, {"none", HeadInput::kNone}}};
+constexpr std::array<std::pair<std::string_view, HeadInput>, 4> kHeadInputs{{
+    {"camera", HeadInput::kCamera}, {"udp", HeadInput::kUdp}, {"none", HeadInput::kNone},
+    {"ros2", HeadInput::kRos2}}};
 constexpr std::array<std::pair<std::string_view, FaceDetectorKind>, 3> kFaceDetectors{{
     {"blazeface", FaceDetectorKind::kBlazeFace}, {"haar", FaceDetectorKind::kHaar},
     {"lbp", FaceDetectorKind::kLbp}}};
@@ -237,6 +239,46 @@ std::optional<std::vector<Ipv4Prefix>> parse_ipv4_prefixes(std::string_view s) {
   return out;
 }
 
+// The ROS 2 bridge (ros2.*): a ROS namespace, an interface, unicast peers.
+static std::string check_ros2_namespace(std::string_view s) {
+  const char* allowed =
+      "allowed: / or /NAME[/NAME…], each NAME a letter then letters, digits or _ (a ROS 2 "
+      "namespace), such as /robot1";
+  if (s == "/") return {};
+  if (s.empty() || s.front() != '/' || s.back() == '/') return allowed;
+  std::size_t i = 1;
+  while (i <= s.size()) {
+    const std::size_t slash = std::min(s.find('/', i), s.size());
+    const std::string_view name = s.substr(i, slash - i);
+    if (name.empty() || !std::isalpha(static_cast<unsigned char>(name[0])) ||
+        name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_") !=
+            name.npos)
+      return allowed;
+    i = slash + 1;
+  }
+  return {};
+}
+
+static std::string check_ros2_interface(std::string_view s) {
+  if (s == "auto" || check_ipv4(s).empty()) return {};
+  if (s.size() <= 15 && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                            "0123456789_.-") == s.npos)
+    return {};
+  return "allowed: auto, a network interface name (such as eth0 or lo) or its IPv4 address";
+}
+
+static std::string check_ros2_peers(std::string_view s) {
+  const char* allowed =
+      "allowed: none (multicast discovery) or IPv4 addresses separated by commas, such as "
+      "127.0.0.1 or 10.0.0.7, 10.0.0.8";
+  if (s == "none") return {};
+  const auto peers = parse_ipv4_prefixes(s);
+  if (!peers) return allowed;
+  for (const Ipv4Prefix& p : *peers)
+    if (p.length != 32) return allowed;
+  return {};
+}
+
 std::string check_ipv4_prefixes(std::string_view s) {
   return parse_ipv4_prefixes(s)
              ? std::string{}
@@ -297,6 +339,18 @@ void describe(V& v, Config& c) {
     v.text("bind", c.console.bind,
            "none (off), PORT (127.0.0.1:PORT) or ADDRESS:PORT; --console overrides",
            check_console_bind);
+  });
+  v.section("ros2", "the ROS 2 DDS bridge (docs/ros2.md)", [&] {
+    v.boolean("enabled", c.ros2.enabled,
+              "publish and subscribe ROS 2 topics over DDS; false: nothing DDS is started");
+    v.integer("domain_id", c.ros2.domain_id, 0, 232, "ROS_DOMAIN_ID of the ROS 2 graph");
+    v.text("namespace", c.ros2.name_space, "ROS 2 namespace of the topics: / or /NAME[/NAME…]",
+           check_ros2_namespace);
+    v.text("interface", c.ros2.interface,
+           "network interface for DDS (name or IPv4 address), or auto", check_ros2_interface);
+    v.text("peers", c.ros2.peers,
+           "unicast discovery peers, IPv4 addresses comma-separated, or none (multicast)",
+           check_ros2_peers);
   });
   v.section("frames", "device poses in the room frame (x forward from the laser, y left)", [&] {
     pose2(v, "laser", c.frames.laser, "URG-04LX scan centre");

@@ -193,7 +193,8 @@ void RecordWriter::run() {
       pending = false;
       progress = true;
       written_.fetch_add(1, std::memory_order_relaxed);
-      if (tap_ != nullptr) tap_->try_push(slot.record);
+      for (SpscQueue<Record>* tap : taps_)
+        if (tap != nullptr) tap->try_push(slot.record);
     }
     if (!pending) announce_losses();
     sync_if_due(options_.fsync_interval.count() == 0);

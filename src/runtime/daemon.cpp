@@ -15,6 +15,7 @@
 #include "eyecontact/console/server.hpp"
 #include "eyecontact/console/snapshot.hpp"
 #include "eyecontact/runtime/console_feed.hpp"
+#include "eyecontact/ros2/bridge.hpp"
 
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/embedded_configs.hpp"
@@ -392,6 +393,42 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
     log->info("console on http://{}:{}/ (the URL with its token is in {})", bind->address,
               console_server->port(), (folder / "console.url").string());
   }
+  // The ROS 2 bridge (docs/ros2.md): its DDS participant made now (a refused interface or port
+  // refuses the session before anything is recorded), its thread started with the others. Off
+  // (ros2.enabled: false), nothing of DDS is made. Not in lockstep: no real time to publish in.
+  std::unique_ptr<ros2::Ros2Link> ros2_link;
+  std::unique_ptr<ros2::Bridge> ros2_bridge;
+  if (cfg.ros2.enabled && mode.lockstep) {
+    log->warn("ros2.enabled: the ROS 2 bridge does not run in a fast (lockstep) session");
+  } else if (cfg.ros2.enabled) {
+    ros2::BridgeOptions bo;
+    bo.config = cfg.ros2;
+    bo.frames = cfg.frames;
+    bo.camera_pitch_rad = cfg.vision.camera.pitch_rad;
+    WallClock wall;
+    bo.stamps = ros2::make_stamp_map(origin, session_clock.now(), wall.now());
+    bo.on_override = [](OperatorOverride op) {
+      raise_operator_override(op, OverrideSource::kRos2);
+    };
+    bo.heads_in = cfg.vision.source == HeadInput::kRos2;
+    try {
+      ros2_link = std::make_unique<ros2::Ros2Link>();
+      ros2_bridge = std::make_unique<ros2::Bridge>(std::move(bo), *ros2_link, session_clock);
+    } catch (const std::exception& e) {
+      log->critical("ros2: {}", e.what());
+      logging::shutdown();
+      std::cerr << "eyecontactd: " << e.what() << "\n";
+      return kExitCantCreate;
+    }
+    log->info("ros2: DDS domain {}, namespace {}, interface {}, peers {}", cfg.ros2.domain_id,
+              cfg.ros2.name_space, cfg.ros2.interface, cfg.ros2.peers);
+  }
+  if (cfg.vision.source == HeadInput::kRos2 && !ros2_bridge) {
+    log->critical("vision.source ros2 needs the ROS 2 bridge (ros2.enabled: true, not --fast)");
+    logging::shutdown();
+    std::cerr << "eyecontactd: vision.source ros2 needs ros2.enabled: true (and no --fast)\n";
+    return kExitConfig;
+  }
   std::unique_ptr<RecordWriter> records;
   try {
     records = std::make_unique<RecordWriter>(
@@ -410,6 +447,7 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
     return kExitCantCreate;
   }
   if (console_link) records->tap(&console_link->records);
+  if (ros2_link) records->tap(&ros2_link->records);
   records->start();
 
   SessionInfo info;
@@ -464,6 +502,12 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
   Components components = rig.components();
   components.body_tracker = &tracker;
   components.srm = &srm;
+  // vision.source ros2: the head poses come from the bridge (a simulated lab's world still steps).
+  std::unique_ptr<ros2::Ros2HeadSource> ros2_heads;
+  if (ros2_link && cfg.vision.source == HeadInput::kRos2) {
+    ros2_heads = std::make_unique<ros2::Ros2HeadSource>(*ros2_link, components.head);
+    components.head = ros2_heads.get();
+  }
   Pipeline pipeline(cfg.queues, components, session_clock, records.get(), origin,
                     from_seconds(1.0 / cfg.loop.rate_hz));
   std::unique_ptr<output::Speaker> speaker;
@@ -506,7 +550,12 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
     pipeline.channels().console_scans = true;
     console_feed->scans(&pipeline.channels().scans_to_console);
   }
+  if (ros2_link) {
+    pipeline.channels().scans_to_ros2 = &ros2_link->scans;
+    pipeline.channels().ros2_bell = &ros2_link->bell;
+  }
   if (!mode.lockstep) pipeline.start_threads();
+  if (ros2_bridge) ros2_bridge->start();
   if (console_server) console_server->start();
   log->info("session {} ({}, {}{}), folder {}", session_id, to_string(info.condition),
             mode.simulated ? "simulation" : "robot", mode.lockstep ? ", fast lockstep" : "",
@@ -594,6 +643,14 @@ int run_session(const SessionSetup& setup, Rig& rig, const RunMode& mode) {
     records->submit(r);
   }
   records->stop();
+  if (ros2_bridge) {
+    ros2_bridge->stop();  // after the writer: the last records (session_end) go out too
+    const ros2::Bridge::Stats bs = ros2_bridge->stats();
+    log->info("ros2: published {} scans, {} tf, {} records; took {} overrides, {} head poses, "
+              "{} rejected; dropped {} scans, {} records", bs.scans, bs.tf, bs.records,
+              bs.overrides, bs.heads_in, bs.rejected_in, ros2_link->scans.dropped(),
+              ros2_link->records.dropped());
+  }
   const RecordWriter::Stats rs = records->stats();
   std::cout << fmt::format(
       "session {}: {:.1f} s ({}), {} ticks, {} overruns, period {:.2f} ± {:.2f} ms (max {:.2f}); "

@@ -59,6 +59,7 @@ class LaserCaptureStage final : public Stage {
     if (!src_->read(scan_, wait_)) return 0;
     ch_.scans.try_push(scan_);
     if (ch_.console_scans) ch_.scans_to_console.publish(scan_);
+    if (ch_.scans_to_ros2 != nullptr && ch_.scans_to_ros2->try_push(scan_)) ch_.ros2_bell->ring();
     ch_.particle_filter_bell.ring();
     return 1;
   }

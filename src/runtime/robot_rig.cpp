@@ -48,6 +48,9 @@ RobotRig::RobotRig(const Config& c, const std::filesystem::path& folder, Clock& 
       break;
     case HeadInput::kNone:
       break;
+    case HeadInput::kRos2:  // the ROS 2 bridge's head poses: plugged in by run_session
+      head_kind_ = "ROS 2 head poses";
+      break;
   }
   // FDM: the forehead camera on its own thread (started by attach). A missing model, a camera
   // that cannot be opened or the person camera's device throws: refuse to start.

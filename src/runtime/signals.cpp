@@ -13,6 +13,7 @@ static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_alw
 std::atomic<int> g_override{0};
 constexpr int kLevelMask = 0x3;
 constexpr int kFromConsole = 0x4;
+constexpr int kFromRos2 = 0x8;
 
 void raise_level(int want) {
   int cur = g_override.load(std::memory_order_relaxed);
@@ -50,19 +51,27 @@ void install_stop_signals() {
 std::atomic<bool>& stop_flag() { return g_stop; }
 
 std::string_view to_string(OverrideSource s) {
-  return s == OverrideSource::kConsole ? "console" : "signal";
+  switch (s) {
+    case OverrideSource::kConsole: return "console";
+    case OverrideSource::kRos2: return "ros2";
+    case OverrideSource::kSignal: break;
+  }
+  return "signal";
 }
 
 void raise_operator_override(OperatorOverride op, OverrideSource source) {
   if (op == OperatorOverride::kNone) return;
   raise_level((op == OperatorOverride::kAbort ? 2 : 1) |
-              (source == OverrideSource::kConsole ? kFromConsole : 0));
+              (source == OverrideSource::kConsole ? kFromConsole : 0) |
+              (source == OverrideSource::kRos2 ? kFromRos2 : 0));
 }
 
 OperatorRequest take_operator_request() {
   const int v = g_override.exchange(0, std::memory_order_relaxed);
   OperatorRequest r;
-  r.source = (v & kFromConsole) ? OverrideSource::kConsole : OverrideSource::kSignal;
+  r.source = (v & kFromConsole)  ? OverrideSource::kConsole
+             : (v & kFromRos2) ? OverrideSource::kRos2
+                               : OverrideSource::kSignal;
   switch (v & kLevelMask) {
     case 1: r.op = OperatorOverride::kForceNext; break;
     case 2: r.op = OperatorOverride::kAbort; break;

@@ -63,6 +63,17 @@ struct ConsoleConfig {
   std::string bind = "none";  // none (off), PORT (on 127.0.0.1) or ADDRESS:PORT (IPv4)
 };
 
+// The ROS 2 DDS bridge (docs/ros2.md): the session's scans, frames, bodies, head pose,
+// situation, state machine and episodes as ROS 2 topics; overrides and head poses from ROS 2.
+// Off: no DDS thread, socket or library is started.
+struct Ros2Config {
+  bool enabled = false;
+  int domain_id = 0;                // ROS_DOMAIN_ID: UDP ports 7400 + 250 × domain_id + …
+  std::string name_space = "/";     // key `namespace`: "/" → /scan; "/robot1" → /robot1/scan
+  std::string interface = "auto";   // network interface (name or IPv4 address); auto: DDS's choice
+  std::string peers = "none";       // unicast discovery peers (IPv4, comma-separated); none: multicast
+};
+
 // Poses of the devices in the room frame (core/geometry.hpp).
 struct FramesConfig {
   Pose2 laser{0.0, 0.0, 0.0};
@@ -108,7 +119,7 @@ struct BodyConfig {
 // HDTM and FDM (paper §4.2, §4.3; issue 5): where head observations come from, the camera
 // pipeline's models and thresholds, the UDP head input, the forehead camera's frontal-face
 // detector. Model files: tools/fetch-models (npm) and tools/install-deps (Debian).
-enum class HeadInput { kCamera, kUdp, kNone };
+enum class HeadInput { kCamera, kUdp, kNone, kRos2 };
 enum class FaceDetectorKind { kBlazeFace, kHaar, kLbp };
 enum class LandmarkKind { kDlib68, kKeypoints };
 struct VisionCameraConfig {
@@ -304,6 +315,7 @@ struct Config {
   RecordConfig record;
   LoggingConfig logging;
   ConsoleConfig console;
+  Ros2Config ros2;
   FramesConfig frames;
   DevicesConfig devices;
   BodyConfig body;

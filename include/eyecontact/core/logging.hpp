@@ -16,7 +16,7 @@ namespace eyecontact::logging {
 // Each is used (a test greps the sources for every get() call).
 inline constexpr std::string_view kLoggers[] = {
     "core", "loop", "record", "laser", "ptu", "camera", "head", "fdm",
-    "body", "srm",  "fsm",    "eyes",  "speech", "sim"};
+    "body", "srm",  "fsm",    "eyes",  "speech", "sim",  "ros2"};
 
 constexpr bool is_logger(std::string_view name) {
   for (std::string_view l : kLoggers)

@@ -17,6 +17,7 @@
 // it at the next submit() that needs room (a record that finds no room is counted lost, as a
 // full queue's would be) and at stop() for up to its drain time.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -77,9 +78,17 @@ class RecordWriter final : public RecordSink {
 
   void start();
   // Before start(), threaded writer only: every record written is also offered to `tap` (the
-  // operator console's view of the record, console/server.hpp), after its write(); a full tap
-  // drops the copy (counted by the queue), never the record. One consumer thread.
-  void tap(SpscQueue<Record>* tap) { tap_ = tap; }
+  // operator console's view of the record, console/server.hpp; the ROS 2 bridge's), after its
+  // write(); a full tap drops the copy (counted by the queue), never the record. One consumer
+  // thread per tap; up to kTaps taps.
+  static constexpr std::size_t kTaps = 2;
+  void tap(SpscQueue<Record>* tap) {
+    for (auto& t : taps_)
+      if (t == nullptr) {
+        t = tap;
+        return;
+      }
+  }
   // Any thread; lock-free, never blocks (unless wait_when_full), never allocates. False when the
   // record was lost (counted). The record is copied. Batched: takes the batch's mutex and
   // writes the batch when the record does not fit (never allocates either).
@@ -114,7 +123,7 @@ class RecordWriter final : public RecordSink {
   Nanos origin_;
   int fd_ = -1;
   MpscQueue<Slot> queue_;
-  SpscQueue<Record>* tap_ = nullptr;
+  std::array<SpscQueue<Record>*, kTaps> taps_{};
   Doorbell doorbell_;
   std::thread thread_;
   std::atomic<bool> stopping_{false};

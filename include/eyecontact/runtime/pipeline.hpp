@@ -57,6 +57,10 @@ struct Channels {
   // laser-capture only when a console runs (set before the threads start).
   LatestBox<LaserScan> scans_to_console;   // laser-capture -> console
   bool console_scans = false;
+  // The ROS 2 bridge's view of the laser (ros2/bridge.hpp): every scan, when the bridge runs (set
+  // before the threads start; the queue and the doorbell are the bridge's).
+  SpscQueue<LaserScan>* scans_to_ros2 = nullptr;  // laser-capture -> ros2-bridge
+  Doorbell* ros2_bell = nullptr;
 
   Doorbell particle_filter_bell;  // rung when a scan is queued
   Doorbell srm_bell;              // rung when bodies or heads are queued

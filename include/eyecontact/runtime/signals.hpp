@@ -14,8 +14,9 @@ namespace eyecontact {
 // The operator's control interface (issue 6): SIGUSR1 = force the next action (skip the rest of
 // the running action or wait), SIGUSR2 = abort the episode. `systemctl kill -s SIGUSR1
 // eyecontactd` or `kill -USR2 PID`. Installed with the stop signals.
-// The operator console (docs/console.md) raises the same override: POST /api/override.
-enum class OverrideSource : std::uint8_t { kSignal, kConsole };
+// The operator console (docs/console.md) raises the same override: POST /api/override; so does
+// the ROS 2 bridge (docs/ros2.md): /eyecontact/override.
+enum class OverrideSource : std::uint8_t { kSignal, kConsole, kRos2 };
 std::string_view to_string(OverrideSource s);
 struct OperatorRequest {
   OperatorOverride op = OperatorOverride::kNone;
