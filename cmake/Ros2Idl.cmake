@@ -49,19 +49,30 @@ function(eyecontact_idl_cyclone out_dir sources_var)
 endfunction()
 
 # eyecontact_idl_fastdds(OUT_DIR SOURCES_VAR): C++ types and their TopicDataTypes from fastddsgen
-# into OUT_DIR/<pkg>/msg/ (each file generated on its own; the copies of included types that
-# fastddsgen writes beside it are not compiled).
+# into OUT_DIR/<pkg>/msg/. fastddsgen writes every included type beside the one asked for, so
+# each file is generated in a folder of its own and only its own four files are copied out (no
+# two generator runs write one file).
 function(eyecontact_idl_fastdds out_dir sources_var)
   find_program(EYECONTACT_FASTDDSGEN fastddsgen REQUIRED)
   set(sources "")
   foreach(t ${EYECONTACT_ROS2_TYPES})
     get_filename_component(dir ${t} DIRECTORY)
     get_filename_component(name ${t} NAME)
+    set(work ${out_dir}/_work/${t})
+    set(files ${name}.h ${name}.cxx ${name}PubSubTypes.h ${name}PubSubTypes.cxx)
+    set(outputs "")
+    set(copies "")
+    foreach(f ${files})
+      list(APPEND outputs ${out_dir}/${dir}/${f})
+      list(APPEND copies ${work}/${f})
+    endforeach()
     add_custom_command(
-      OUTPUT ${out_dir}/${t}.cxx ${out_dir}/${t}PubSubTypes.cxx
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}/${dir}
-      COMMAND ${EYECONTACT_FASTDDSGEN} -replace -I ${EYECONTACT_ROS2_IDL_DIR} -d ${out_dir}/${dir}
-              ${EYECONTACT_ROS2_IDL_DIR}/${t}.idl > /dev/null
+      OUTPUT ${outputs}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${work} ${out_dir}/${dir}
+      COMMAND ${EYECONTACT_FASTDDSGEN} -replace -t ${work} -I ${EYECONTACT_ROS2_IDL_DIR} -d ${work}
+             
+              ${EYECONTACT_ROS2_IDL_DIR}/${t}.idl
+      COMMAND ${CMAKE_COMMAND} -E copy ${copies} ${out_dir}/${dir}
       DEPENDS ${EYECONTACT_ROS2_IDL_FILES}
       COMMENT "fastddsgen ${t}.idl"
       VERBATIM)

@@ -36,7 +36,7 @@ record:                   # the experiment record <session>/events.jsonl
 logging:                  # the operator log (stderr / journal, and operator.log)
   level: info             # trace|debug|info|warn|error|critical|off, or per logger:
                           # "info,laser=debug". Loggers: core loop record laser ptu camera head
-                          # fdm body srm fsm eyes speech sim. SPDLOG_LEVEL, then
+                          # fdm body srm fsm eyes speech sim ros2. SPDLOG_LEVEL, then
                           # --log-level, override this.
   to_file: true           # also write operator.log into the session folder
 
@@ -45,6 +45,17 @@ console:                  # the operator console in a browser (docs/console.md)
                           # every interface); PORT 0 takes any free port. The URL with its
                           # access token goes to stderr and <session>/console.url.
                           # --console overrides this.
+
+ros2:                     # the ROS 2 DDS bridge (docs/ros2.md): /scan, /tf, bodies, head pose,
+                          # situation, state machine, actions, episodes as ROS 2 topics; operator
+                          # overrides (and, with vision.source: ros2, head poses) from ROS 2
+  enabled: false          # false: nothing DDS is started (no thread, no socket)
+  domain_id: 0            # ROS_DOMAIN_ID of the ROS 2 graph, 0 … 232 (UDP ports 7400 + 250 × id …)
+  namespace: /            # ROS 2 namespace of the topics: / → /scan, /robot1 → /robot1/scan
+  interface: auto         # network interface for DDS: a name (eth0, lo), its IPv4 address, or auto
+  peers: none             # none: multicast discovery on the interface; or the ROS 2 machines'
+                          # IPv4 addresses, comma-separated (unicast discovery, what the
+                          # service's IP policy can allow: `eyecontact service-network`)
 
 frames:                   # device poses in the room frame: x forward from the laser, y left,
                           # yaw counter-clockwise from x (core/geometry.hpp)
@@ -85,7 +96,9 @@ body:                     # body tracking (BTM, paper §4.2): ellipse model + pa
   max_turn_rate_deg_s: 120      # 1 … 720: bodies turn no faster (keeps front and back apart)
 
 vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; docs/vision.md
-  source: camera          # camera | udp | none: where head observations come from
+  source: camera          # camera | udp | ros2 | none: where head observations come from
+                          # (ros2: geometry_msgs/PoseStamped on /eyecontact/head_pose_in,
+                          # frame room; needs ros2.enabled, docs/ros2.md)
   camera:                 # the person-facing camera; its pose in the room is frames.camera
     device: /dev/video0   # V4L2 device, camera index (0), video file, image pattern (img/%04d.png),
                           # network stream (http://HOST[:PORT]/…, rtsp://…), or none (no camera:

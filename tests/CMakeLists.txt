@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+add_subdirectory(ros2)
 add_subdirectory(unit)
 add_subdirectory(integration)
 add_subdirectory(install)

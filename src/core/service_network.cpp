@@ -113,6 +113,28 @@ std::vector<NetworkEndpoint> network_endpoints(const Config& c) {
       }
     }
   }
+  if (c.ros2.enabled) {
+    // The ROS 2 bridge's DDS traffic (docs/ros2.md, "Network"): its unicast peers, or the RTPS
+    // discovery group of the domain (239.255.0.1, port 7400 + 250 × domain_id).
+    const auto peers = c.ros2.peers == "none" ? std::optional<std::vector<Ipv4Prefix>>{}
+                                              : parse_ipv4_prefixes(c.ros2.peers);
+    if (peers) {
+      for (const Ipv4Prefix& p : *peers) {
+        NetworkEndpoint e;
+        e.key = "ros2.peers";
+        e.value = c.ros2.peers;
+        e.host = p.text();
+        out.push_back(std::move(e));
+      }
+    } else {
+      NetworkEndpoint e;
+      e.key = "ros2.peers";
+      e.value = c.ros2.peers;
+      e.host = "239.255.0.1";
+      e.port = 7400 + 250 * c.ros2.domain_id;
+      out.push_back(std::move(e));
+    }
+  }
   return out;
 }
 

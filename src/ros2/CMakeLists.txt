@@ -16,9 +16,6 @@ set_target_properties(eyecontact_ros2_types PROPERTIES POSITION_INDEPENDENT_CODE
                       UNITY_BUILD OFF)
 target_include_directories(eyecontact_ros2_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/idl)
 target_link_libraries(eyecontact_ros2_types PUBLIC CycloneDDS::ddsc)
-if(EYECONTACT_SANITIZE)
-  target_compile_options(eyecontact_ros2_types PRIVATE -fsanitize=${EYECONTACT_SANITIZE})
-endif()
 
 add_library(eyecontact_ros2_dds STATIC bridge.cpp $<TARGET_OBJECTS:eyecontact_ros2_types>)
 target_include_directories(eyecontact_ros2_dds PUBLIC ${PROJECT_SOURCE_DIR}/include

@@ -141,14 +141,13 @@ Bridge::Bridge(BridgeOptions options, Ros2Link& link, const Clock& session_clock
   dds_delete_qos(sensor);
   dds_delete_qos(tf);
   scan_msg_.ranges.reserve(LaserScan::kMaxSteps);
+  scan_log_ = logging::get("ros2");
 }
 
 Bridge::~Bridge() { stop(); }
 
 void Bridge::start() {
-  link_.scans.release_sides();
-  link_.records.release_sides();
-  link_.heads.release_sides();
+  // The link's sides are claimed by the threads that use them first (no one has yet).
   thread_ = std::thread([this] {
     pthread_setname_np(pthread_self(), "ros2-bridge");
     run();
@@ -203,6 +202,12 @@ void Bridge::publish_scans() {
     m.ranges._release = false;
     m.intensities = {0, 0, nullptr, false};
     if (dds_write(dds_->scan, &m) >= 0) scans_.fetch_add(1, std::memory_order_relaxed);
+    // For the latency measurement (tools/measure-ros2): the scan by its header stamp, when its
+    // bytes arrived and when it was written, both on the session clock.
+    if (scan_log_->should_log(spdlog::level::debug))
+      scan_log_->debug("scan stamp_ns {} received_ns {} written_ns {}",
+                       from_time(scan_msg_.header.stamp).count(), scan_.received.count(),
+                       clock_.now().count());
   }
 }
 

@@ -151,3 +151,20 @@ if(EYECONTACT_SANITIZE)
   target_compile_definitions(test_console_browser PRIVATE EYECONTACT_SLOW_BUILD=1)
 endif()
 add_dependencies(test_console_browser eyecontactd eyecontact)
+
+# The ROS 2 bridge against Fast DDS (issue 21): a real-time session on loopback, the peer's
+# samples against events.jsonl, its override and head poses; the bridge off starts nothing.
+eyecontact_test(test_ros2_interop
+  SOURCES test_ros2_interop.cpp
+  DEPENDS nlohmann_json::nlohmann_json
+  LABELS threaded integration
+  TIMEOUT 300
+  COST 20
+  REALTIME_CASES "Ros2Interop.FastDdsSeesTheSessionAndDrivesIt")
+target_compile_definitions(test_ros2_interop PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>"
+                           FASTDDS_PEER_PATH="$<TARGET_FILE:fastdds_peer>"
+                           EYECONTACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(EYECONTACT_SANITIZE)
+  target_compile_definitions(test_ros2_interop PRIVATE EYECONTACT_SLOW_BUILD=1)
+endif()
+add_dependencies(test_ros2_interop eyecontactd fastdds_peer)

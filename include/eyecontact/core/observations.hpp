@@ -17,6 +17,7 @@ namespace eyecontact {
 struct LaserScan {
   static constexpr std::size_t kMaxSteps = 769;  // URG-04LX steps 0..768
   Nanos stamp{0};             // host time of the scan (sensor clock mapped to the host)
+  Nanos received{0};          // host time its last bytes arrived (the ROS 2 bridge's latency)
   std::uint32_t sensor_ms = 0;  // the sensor's 24-bit millisecond clock
   std::uint32_t seq = 0;
   std::uint16_t first_step = 0;

@@ -35,7 +35,9 @@ std::optional<NetworkEndpoint> stream_endpoint(std::string_view key, std::string
 // Every endpoint the config uses, in this order: devices.laser.port and devices.ptu.port when
 // tcp:HOST:PORT; vision.camera.device when the person camera runs (camera_head_configured) and is
 // a stream URL; vision.fdm.device when the FDM runs and is one; each prefix of
-// vision.udp.allow_from when vision.source is udp. Empty for a config with nothing on the network.
+// vision.udp.allow_from when vision.source is udp; with ros2.enabled, each of ros2.peers, or (peers
+// none: multicast discovery) the RTPS discovery group 239.255.0.1 at port 7400 + 250 × domain_id.
+// Empty for a config with nothing on the network.
 std::vector<NetworkEndpoint> network_endpoints(const Config& config);
 
 // Whether an address (IPv4, IPv6, or IPv4 prefix text) is loopback: the unit allows it already.

@@ -13,6 +13,8 @@
 #include <string>
 #include <thread>
 
+#include <spdlog/logger.h>
+
 #include "eyecontact/core/clock.hpp"
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/core/doorbell.hpp"
@@ -90,6 +92,7 @@ class Bridge {
   Record record_;
   double pan_rad_ = 0.0, tilt_rad_ = 0.0;
   Nanos last_tf_{0};
+  std::shared_ptr<spdlog::logger> scan_log_;
 };
 
 // vision.source: ros2: the head poses the bridge took from ROS 2, as the camera-capture thread's

@@ -575,6 +575,7 @@ bool UrgDriver::handle_stream_reply(LaserScan& out) {
     }
   }
   out.stamp = std::min(stamp, rx_time_);
+  out.received = rx_time_;
   out.seq = seq_++;
   stats_.last_receive_delay_us =
       duration_cast<std::chrono::microseconds>(rx_time_ - out.stamp).count();
