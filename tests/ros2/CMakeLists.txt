@@ -10,4 +10,7 @@ add_executable(fastdds_peer fastdds_peer.cpp ${_fastdds_types})
 target_include_directories(fastdds_peer PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/idl)
 target_link_libraries(fastdds_peer PRIVATE fastrtps fastcdr nlohmann_json::nlohmann_json
                       Threads::Threads)
-set_target_properties(fastdds_peer PROPERTIES UNITY_BUILD OFF)
+# A test peer, compiled for build time (CI builds it in three trees): the generated sources in a
+# few unity batches, no optimisation, no debug info.
+set_target_properties(fastdds_peer PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 12)
+target_compile_options(fastdds_peer PRIVATE -O0 -g0)
