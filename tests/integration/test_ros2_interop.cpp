@@ -104,7 +104,7 @@ TEST(Ros2Interop, FastDdsSeesTheSessionAndDrivesIt) {
   const fs::path peer_out = fs::path(dir.path()) / "peer.jsonl";
   // The head the "face tracker" reports: on the seat, looking 80° to the robot's left.
   Process peer(kPeer, {"--out", peer_out.string(), "--seconds", "120", "--domain",
-                       std::to_string(kDomain), "--override-on-state", "WAIT_SITUATION:next",
+                       std::to_string(kDomain), "--override-on-state", "ACT:abort",
                        "--head-poses", "1.2,0.0,1.2,-80"});
   std::this_thread::sleep_for(500ms);
   Process d(kDaemon, {"--sim", "--config", cfg, "--duration", "15", "--log-dir", dir.path(),
@@ -182,12 +182,22 @@ TEST(Ros2Interop, FastDdsSeesTheSessionAndDrivesIt) {
     return same_stamp(r, s) && s["visible"] == true && near(deg(r, "yaw_deg"), s["yaw_rad"], 1e-6);
   }, "head");
 
-  // The override, carried out and recorded with its source.
+  // The override (abort, sent when the ladder's first action began), recorded with its source
+  // and carried out: the episode ends aborted, and its record goes out on /eyecontact/episode.
   ASSERT_EQ(of_type(samples, "topic", "override_sent").size(), 1U);
   const auto ops = of_type(events, "type", "operator");
   ASSERT_EQ(ops.size(), 1U);
   EXPECT_EQ(ops[0]["source"], "ros2");
-  EXPECT_EQ(ops[0]["action"], "next");
+  EXPECT_EQ(ops[0]["action"], "abort");
+  EXPECT_EQ(ops[0]["state"], "ACT");
+  const auto episodes = of_type(events, "type", "episode");
+  ASSERT_EQ(episodes.size(), 1U);
+  EXPECT_EQ(episodes[0]["outcome"], "aborted");
+  EXPECT_GE(episodes[0]["t"].get<double>(), ops[0]["t"].get<double>());
+  expect_tail(episodes, of_type(samples, "topic", "episode"), 0, [&](const json& r, const json& s) {
+    return same_stamp(r, s) && r["outcome"] == s["outcome"] && r["method"] == s["method"] &&
+           r["situation"] == s["situation"] && r["actions"] == s["actions"];
+  }, "episode");
 
   // /tf: the five frames; at a `ptu` record's stamp, the pan joint turned by its pan.
   const auto tfs = of_type(samples, "topic", "tf");
