@@ -160,7 +160,9 @@ eyecontact_test(test_ros2_interop
   LABELS threaded integration
   TIMEOUT 300
   COST 20
-  REALTIME_CASES "Ros2Interop.FastDdsSeesTheSessionAndDrivesIt")
+  # Both cases run real-time daemons (two at once for the thread and socket count): they take
+  # the realtime lock, so they never load the machine under another real-time case.
+  REALTIME_CASES "Ros2Interop.*")
 target_compile_definitions(test_ros2_interop PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>"
                            FASTDDS_PEER_PATH="$<TARGET_FILE:fastdds_peer>"
                            EYECONTACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
