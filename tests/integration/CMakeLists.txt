@@ -160,3 +160,21 @@ add_test(NAME eyecontact_head_benchmark_rendered
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(eyecontact_head_benchmark_rendered PROPERTIES LABELS integration TIMEOUT 600
   PASS_REGULAR_EXPRESSION "{\"benchmark\":\"rendered\",\"detector\":\"blazeface\",\"frames\":78,\"textures\":\\[\"grace_hopper\"\\],\"bins\":\\[{\"yaw_deg\":-90\\.0,\"n\":6,\"detected\":[0-9.]+,\"fine\":[0-9.]+,\"mae_yaw_deg\":[0-9.]+,\"mae_pitch_deg\":[0-9.]+,\"mae_roll_deg\":[0-9.]+,\"bias_yaw_deg\":[-0-9.]+,\"bias_pitch_deg\":[-0-9.]+,\"bias_roll_deg\":[-0-9.]+,\"correct_side\":[0-9.]+}.*{\"yaw_deg\":90\\.0,\"n\":6,[^]]*\\],\"summary\":{\"detected_within_45\":0\\.[89][0-9]*,")
+# The ROS 2 bridge against Fast DDS (issue 21): a real-time session on loopback, the peer's
+# samples against events.jsonl, its override and head poses; the bridge off starts nothing.
+eyecontact_test(test_ros2_interop
+  SOURCES test_ros2_interop.cpp
+  DEPENDS nlohmann_json::nlohmann_json
+  LABELS threaded integration
+  TIMEOUT 300
+  COST 20
+  # Both cases run real-time daemons (two at once for the thread and socket count): they take
+  # the realtime lock, so they never load the machine under another real-time case.
+  REALTIME_CASES "Ros2Interop.*")
+target_compile_definitions(test_ros2_interop PRIVATE EYECONTACTD_PATH="$<TARGET_FILE:eyecontactd>"
+                           FASTDDS_PEER_PATH="$<TARGET_FILE:fastdds_peer>"
+                           EYECONTACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(EYECONTACT_SANITIZE)
+  target_compile_definitions(test_ros2_interop PRIVATE EYECONTACT_SLOW_BUILD=1)
+endif()
+add_dependencies(test_ros2_interop eyecontactd fastdds_peer)
