@@ -425,10 +425,14 @@ void HeadRenderer::draw_quadric(const FaceTexture& tex, const Eigen::Matrix3d& r
     const double v = k_.fy_px * cv_p.y() / cv_p.z() + k_.cy_px;
     x0 = std::min(x0, u), x1 = std::max(x1, u), y0 = std::min(y0, v), y1 = std::max(y1, v);
   }
-  const int ix0 = std::max(0, static_cast<int>(std::floor(x0)));
-  const int iy0 = std::max(0, static_cast<int>(std::floor(y0)));
-  const int ix1 = std::min(width_ - 1, static_cast<int>(std::ceil(x1)));
-  const int iy1 = std::min(height_ - 1, static_cast<int>(std::ceil(y1)));
+  // Clamped before the conversion: a corner near the camera's plane projects far outside.
+  const auto px = [](double v, int hi) {
+    return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(hi) + 1.0));
+  };
+  const int ix0 = std::max(0, px(std::floor(x0), width_));
+  const int iy0 = std::max(0, px(std::floor(y0), height_));
+  const int ix1 = std::min(width_ - 1, px(std::ceil(x1), width_));
+  const int iy1 = std::min(height_ - 1, px(std::ceil(y1), height_));
   const Eigen::Vector3d l = look.light_dir_body.normalized();
   const cv::Vec3f skin = neck ? 0.88f * tex.skin_bgr : tex.skin_bgr;
   for (int y = iy0; y <= iy1; ++y) {
@@ -483,10 +487,13 @@ void HeadRenderer::draw_mesh(const FaceTexture& tex, const RenderLook& look) {
     const cv::Point2d p0 = screen_[i0], p1 = screen_[i1], p2 = screen_[i2];
     const double area = (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
     if (std::abs(area) < 1e-12) continue;
-    const int x0 = std::max(0, static_cast<int>(std::ceil(std::min({p0.x, p1.x, p2.x}))));
-    const int x1 = std::min(width_ - 1, static_cast<int>(std::floor(std::max({p0.x, p1.x, p2.x}))));
-    const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({p0.y, p1.y, p2.y}))));
-    const int y1 = std::min(height_ - 1, static_cast<int>(std::floor(std::max({p0.y, p1.y, p2.y}))));
+    const auto px = [](double v, int hi) {
+      return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(hi) + 1.0));
+    };
+    const int x0 = std::max(0, px(std::ceil(std::min({p0.x, p1.x, p2.x})), width_));
+    const int x1 = std::min(width_ - 1, px(std::floor(std::max({p0.x, p1.x, p2.x})), width_));
+    const int y0 = std::max(0, px(std::ceil(std::min({p0.y, p1.y, p2.y})), height_));
+    const int y1 = std::min(height_ - 1, px(std::floor(std::max({p0.y, p1.y, p2.y})), height_));
     if (x0 > x1 || y0 > y1) continue;
     const double iz0 = 1.0 / z_[i0], iz1 = 1.0 / z_[i1], iz2 = 1.0 / z_[i2];
     const cv::Point2f t0 = tex.vertex_px[i0], t1 = tex.vertex_px[i1], t2 = tex.vertex_px[i2];

@@ -157,6 +157,10 @@ TEST(HeadRenderer, HiddenVerticesAreHiddenAndTheOthersDrawn) {
   // Something is drawn there (the head's outline), and the background elsewhere.
   const cv::Point2d p = r.project(FaceMesh::landmark_vertex(30), pose.rotation, pose.position_m);
   EXPECT_NE(img.at<cv::Vec3b>(cvRound(p.y), cvRound(p.x)), img.at<cv::Vec3b>(5, 5));
+  // Through the camera's plane (part of the head behind it): drawn without a fault.
+  pose = vision::pose_from_camera_angles({0.03, 0, 0}, 0.3, 0, 0);
+  r.render(t, pose.rotation, pose.position_m, RenderLook::flat(), img);
+  EXPECT_EQ(img.size(), cv::Size(640, 480));
   // Behind the camera: nothing.
   pose = vision::pose_from_camera_angles({-0.8, 0, 0}, 0, 0, 0);
   r.render(t, pose.rotation, pose.position_m, RenderLook::flat(), img);
