@@ -74,17 +74,26 @@ struct Shown {
 
 // The page in headless chromium, its DOM once it has drawn (2 s of virtual time).
 Shown browse(const std::string& url, std::string* dom_out = nullptr) {
-  Process browser(kChromium, {"--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-                              "--virtual-time-budget=2000", "--dump-dom", url});
-  EXPECT_EQ(browser.wait_exit(60s * kSlow), 0) << browser.err();
-  const std::string& dom = browser.out();
-  if (dom_out) *dom_out = dom;
-  static const std::regex body(
-      R"re(<body data-t="([0-9.]*)" data-situation="([A-Z]*)" data-fsm="([A-Z_]*)")re");
-  std::smatch m;
+  // The page fills itself from the WebSocket's first snapshot. Headless chromium's virtual time
+  // runs on while the socket waits, so on a loaded machine (a sanitized daemon, the suite in
+  // parallel) the budget can end before that snapshot arrives: the page is then still empty
+  // (data-t ""), which says nothing about the console. Ask again with a longer budget.
   Shown s;
-  if (std::regex_search(dom, m, body) && !m[1].str().empty())
-    s = Shown{std::stod(m[1].str()), m[2].str(), m[3].str()};
+  for (const char* budget : {"--virtual-time-budget=2000", "--virtual-time-budget=5000",
+                             "--virtual-time-budget=10000"}) {
+    Process browser(kChromium, {"--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+                                budget, "--dump-dom", url});
+    EXPECT_EQ(browser.wait_exit(60s * kSlow), 0) << browser.err();
+    const std::string& dom = browser.out();
+    if (dom_out) *dom_out = dom;
+    static const std::regex body(
+        R"re(<body data-t="([0-9.]*)" data-situation="([A-Z]*)" data-fsm="([A-Z_]*)")re");
+    std::smatch m;
+    if (std::regex_search(dom, m, body) && !m[1].str().empty()) {
+      s = Shown{std::stod(m[1].str()), m[2].str(), m[3].str()};
+      break;
+    }
+  }
   return s;
 }
 
