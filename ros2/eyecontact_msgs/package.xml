@@ -5,7 +5,7 @@
   <version>0.1.0</version>
   <description>Messages of the eyecontact daemon's DDS bridge: bodies, head pose, situation, state machine, actions, episodes, operator override.</description>
   <maintainer email="eyecontact@localhost">eyecontact</maintainer>
-  <license>TODO</license>
+  <license>none chosen yet (the repository README.md, section Licences)</license>
   <buildtool_depend>ament_cmake</buildtool_depend>
   <buildtool_depend>rosidl_default_generators</buildtool_depend>
   <depend>std_msgs</depend>

@@ -113,11 +113,9 @@ std::vector<HeadBenchmarkSample> HeadBenchmark::run(
 }
 
 namespace {
+// The signed error, wrapped into (−180°, 180°].
 double angle_error_deg(double est, double truth) {
-  double d = std::fmod(est - truth, 360.0);
-  if (d > 180.0) d -= 360.0;
-  if (d <= -180.0) d += 360.0;
-  return d;
+  return rad_to_deg(angle_diff(deg_to_rad(est), deg_to_rad(truth)));
 }
 bool correct_side(const HeadBenchmarkSample& s) {
   if (!s.detected) return false;

@@ -34,9 +34,10 @@ FaceTexture participant_texture(vision::FaceAnalyzer& analyzer, std::uint64_t se
 }  // namespace
 
 Eigen::Vector3d eyes_in_head_frame_m() {
-  // The canonical mesh's eye centres (mean of the corners v33/v133): 3.47 cm in front of its
-  // origin and 2.62 cm above it (head frame: x forward, z up).
-  return {0.03466, 0.0, 0.02625};
+  // The mean of the four eye corners (landmarks 36, 39, 42, 45) of the canonical mesh.
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const int l : {36, 39, 42, 45}) sum += FaceMesh::vertex_head_m(FaceMesh::landmark_vertex(l));
+  return sum / 4.0;
 }
 
 RenderedCameras::RenderedCameras(const Config& config, std::uint64_t seed)

@@ -21,8 +21,8 @@
 
 namespace eyecontact::sim {
 
-// The mesh origin's offset from the eyes' midpoint, in the head frame (the participant model's
-// head position is the eyes'): 3.3 cm behind them and 2.6 cm below.
+// The eyes' midpoint in the head frame (the participant model's head position is the eyes'; the
+// rendered head's origin is the mesh's): ≈ 3.5 cm in front of the origin and 2.6 cm above it.
 Eigen::Vector3d eyes_in_head_frame_m();
 
 class RenderedCameras {
