@@ -126,6 +126,22 @@ bool CameraCapture::connect() {
   return false;
 }
 
+bool CameraCapture::grab_newest() {
+  if (!live()) return cap_->grab();
+  // A live source read more slowly than it delivers (the HDTM's whole-frame search takes longer
+  // than a frame period) queues frames: a network stream in the socket without bound, a V4L2
+  // device in its few driver buffers. Each would be older than the last. A grab that returns
+  // within a quarter of a period took a frame that was waiting; grab again until one has to wait
+  // for the source (that one is new), at most kMaxSkipped times.
+  const Nanos quick = from_seconds(0.25 / options_.fps);
+  for (int i = 0;; ++i) {
+    const Nanos t0 = clock_.now();
+    if (!cap_->grab()) return false;
+    if (clock_.now() - t0 >= quick || i == kMaxSkipped) return true;
+    ++stats_.skipped;  // this one was waiting: the next may be newer
+  }
+}
+
 bool CameraCapture::read(CapturedFrame& out, std::chrono::milliseconds timeout) {
   const Nanos deadline = clock_.now() + timeout;
   if (finished_) {
@@ -156,7 +172,7 @@ bool CameraCapture::read(CapturedFrame& out, std::chrono::milliseconds timeout) 
     }
     clock_.sleep_until(due);
   }
-  bool ok = cap_->grab();
+  bool ok = grab_newest();
   out.stamp = clock_.now();
   if (ok) ok = cap_->retrieve(out.image);
   if (!ok) {

@@ -11,6 +11,8 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <chrono>
 #include <string>
@@ -35,6 +37,18 @@ class MjpegServer {
     cv::imencode(".jpg", frame, jpeg_);
   }
   ~MjpegServer() { stop(); }
+
+  // A server whose frame k is flat grey at numbered_grey(k): a reader can tell which frame it got.
+  struct Numbered {};
+  MjpegServer(unsigned short port, Numbered) : MjpegServer(port) { numbered_ = true; }
+  static int numbered_grey(std::uint64_t k) { return 30 + 2 * static_cast<int>(k % 100); }
+  // The frame number (mod 100) of an image served by a numbered server.
+  static int frame_number(const cv::Mat& image) {
+    const double grey = cv::mean(image)[0];
+    return static_cast<int>(std::lround((grey - 30.0) / 2.0));
+  }
+  // Frames whose last byte went into the socket.
+  std::uint64_t sent() const { return sent_.load(); }
 
   // Binds and serves; false if the port cannot be bound.
   bool start() {
@@ -81,11 +95,16 @@ class MjpegServer {
           "HTTP/1.0 200 OK\r\nContent-Type: multipart/x-mixed-replace; boundary=frame\r\n\r\n";
       bool ok = send_all(c, head.data(), head.size());
       while (ok && !stop_) {
+        if (numbered_) {
+          const cv::Mat flat(240, 320, CV_8UC3, cv::Scalar::all(numbered_grey(sent_.load())));
+          cv::imencode(".jpg", flat, jpeg_);
+        }
         const std::string part = "--frame\r\nContent-Type: image/jpeg\r\nContent-Length: " +
                                  std::to_string(jpeg_.size()) + "\r\n\r\n";
         ok = send_all(c, part.data(), part.size()) &&
              send_all(c, reinterpret_cast<const char*>(jpeg_.data()), jpeg_.size()) &&
              send_all(c, "\r\n", 2);
+        if (ok) ++sent_;
         std::this_thread::sleep_for(std::chrono::milliseconds(33));
       }
       ::close(c);
@@ -107,6 +126,8 @@ class MjpegServer {
   std::string error_;
   std::atomic<bool> stop_{false};
   std::atomic<int> clients_{0};
+  std::atomic<std::uint64_t> sent_{0};
+  bool numbered_ = false;
   std::thread thread_;
 };
 

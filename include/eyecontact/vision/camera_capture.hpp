@@ -4,7 +4,9 @@
 // stream (an IP camera's MJPEG over HTTP, RTSP; through FFmpeg, with open/read timeouts), a video file, or
 // an image sequence (a printf pattern such as frames/%04d.png). Frames are stamped with the
 // Clock when grab() returns. Live devices: frames missing by their stamps (a gap of more than
-// 1.5 periods) are counted as dropped; a device that stops delivering is closed and reopened
+// 1.5 periods) are counted as dropped; frames a live source queued while the previous one was
+// being processed are passed over, so read() gives the newest (a stream read at 5 Hz lags by at
+// most a frame, not by all the frames since it started); a device that stops delivering is closed and reopened
 // every reconnect_interval_s. Files and sequences are paced at the configured fps on the clock (so
 // the daemon sees camera-like timing; a VirtualClock makes that instantaneous) and end once.
 // Threading: one thread (the camera-capture thread) calls everything.
@@ -59,6 +61,7 @@ struct CapturedFrame {
 struct CaptureStats {
   std::uint64_t frames = 0;          // frames delivered
   std::uint64_t dropped = 0;         // frames missing by their stamps (live devices)
+  std::uint64_t skipped = 0;         // queued frames passed over for a newer one (live sources)
   std::uint64_t read_failures = 0;   // grab/retrieve failures
   std::uint64_t reconnects = 0;      // successful reopenings after a loss
   std::uint64_t open_failures = 0;
@@ -97,6 +100,9 @@ class CameraCapture {
 
  private:
   bool open();
+  // grab() of the newest frame a live source has: queued ones are passed over (see .cpp).
+  bool grab_newest();
+  static constexpr int kMaxSkipped = 64;
   bool live() const { return kind_ == CaptureKind::kDevice || kind_ == CaptureKind::kStream; }
 
   CaptureOptions options_;

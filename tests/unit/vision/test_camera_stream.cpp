@@ -10,6 +10,7 @@
 #include <chrono>
 #include <iostream>
 #include <string>
+#include <thread>
 
 #include "eyecontact/vision/camera_capture.hpp"
 #include "test_support/log_capture.hpp"
@@ -79,6 +80,45 @@ TEST(CameraStream, AVanishedNetworkCameraIsAFaultAndIsReconnected) {
   EXPECT_LT(recovered_s, 3.0);
   std::cout << "network camera: gone noticed after " << noticed_s << " s, frames again "
             << recovered_s << " s after it came back\n";
+}
+
+// A reader slower than the stream (the HDTM's whole-frame search on a frame without a face takes
+// longer than a frame period): the frames the socket queued meanwhile are passed over, so each
+// read gives the newest, not the next of a backlog that grows by every frame it misses. Without
+// that, a camera read at ~3 Hz for 3 s lags ~80 frames and a camera that goes away is noticed
+// only when the backlog has drained.
+TEST(CameraStream, ASlowReaderGetsTheNewestFrameNotABacklog) {
+  const unsigned short port = free_port();
+  MjpegServer server(port, MjpegServer::Numbered{});
+  ASSERT_TRUE(server.start());
+  SteadyClock clock;
+  const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/stream.mjpg";
+  CameraCapture cap(CaptureOptions{url, 320, 240, 30.0, 0.5}, clock);
+  CapturedFrame f;
+  ASSERT_TRUE(frame_within(cap, f, 10s)) << "no frame from the stream";
+  int worst_lag = 0;
+  for (int i = 0; i < 10; ++i) {
+    std::this_thread::sleep_for(300ms);  // processing the last frame
+    ASSERT_TRUE(frame_within(cap, f, 2s));
+    const int sent = static_cast<int>(server.sent() % 100);
+    const int lag = (sent - MjpegServer::frame_number(f.image) + 100) % 100;
+    worst_lag = std::max(worst_lag, lag);
+  }
+  // The frame read is a few behind the last one the server finished sending at most (measured
+  // 1–2: frames in flight while read() returns and the lag is taken); a backlog would be ~9 more
+  // at every read.
+  EXPECT_LE(worst_lag, 4);
+  EXPECT_GE(cap.stats().skipped, 50u) << "~9 frames queue during each 300 ms";
+  std::cout << "slow reader: worst lag " << worst_lag << " frames, " << cap.stats().skipped
+            << " queued frames passed over\n";
+  // The camera goes away: noticed at once, not after a backlog.
+  std::this_thread::sleep_for(300ms);
+  server.stop();
+  const auto gone = std::chrono::steady_clock::now();
+  while (cap.health().snapshot().up && std::chrono::steady_clock::now() - gone < 10s)
+    (void)cap.read(f, 100ms);
+  EXPECT_FALSE(cap.health().snapshot().up);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - gone).count(), 3.0);
 }
 
 using test_support::refuse_as_a_closed_port;
