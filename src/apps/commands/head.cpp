@@ -237,6 +237,10 @@ EYECONTACT_COMMAND(add_head) {
   cmd->add_flag("--quick", b.quick,
                 "with --benchmark: a coarse grid (yaw every 15°, pitch −15/0/15°, roll 0, 1 and 2 m)")
       ->needs(benchmark);
+  cmd->add_option("--distance", b.distances_m,
+                  "with --benchmark: a distance in m instead of the grid's 1, 2, 3 (repeatable)")
+      ->check(CLI::Range(0.4, 8.0))
+      ->needs(benchmark);
   cmd->add_option("--textures", b.textures, "with --benchmark: how many portraits (default 3)")
       ->check(CLI::Range(1, 16))
       ->needs(benchmark);

@@ -102,6 +102,7 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
     grid.roll_deg = {0};
     grid.distance_m = {1, 2};
   }
+  if (!o.distances_m.empty()) grid.distance_m = o.distances_m;
   const vision::CameraIntrinsics k =
       vision::camera_intrinsics(config.vision.camera, grid.width_px, grid.height_px);
   std::vector<sim::HeadEstimator> estimators;

@@ -20,6 +20,7 @@ struct HeadBenchmarkOptions {
   std::uint64_t seed = 1;
   std::string save_frames;              // folder for some of the rendered frames (PNG)
   int save_every = 97;
+  std::vector<double> distances_m;      // instead of the grid's (or --quick's) distances
 };
 
 int run_head_benchmark(const HeadBenchmarkOptions& o);
