@@ -21,6 +21,7 @@ AnalyzerOptions AnalyzerOptions::head(const VisionConfig& v) {
   o.wide_yaw_rad = v.wide_yaw_rad;
   o.frontal_max_yaw_rad = v.fdm.max_yaw_rad;
   o.frontal_max_pitch_rad = v.fdm.max_pitch_rad;
+  o.fine_tiles_per_frame = kVideoFineTilesPerFrame;
   return o;
 }
 
@@ -65,6 +66,7 @@ cv::Rect2f map_box(const cv::Rect2f& b, BoxMap m) {
 constexpr float kInnerCentroidX = 0.497f, kInnerCentroidY = 0.517f, kSidePerBrowChin = 1.19f;
 constexpr float kRefitOffCentre = 0.08f;
 constexpr float kFineTileScore = 0.8f;
+constexpr float kConfirmScale = 3.5f;
 // How much further round the keypoints must put a head than the 68-point fit (wide yaw).
 const double kWideYawMargin = deg_to_rad(15.0);
 
@@ -226,6 +228,22 @@ FaceResult FaceAnalyzer::analyze_face(const cv::Mat& gray, const FaceBox& face,
   return r;
 }
 
+bool FaceAnalyzer::confirmed_small(const cv::Mat& image, FaceBox& face) {
+  // A face below vision.min_face_px in a fine tile (a person 2.5–3.5 m from the lab camera: 25–40
+  // px) is looked at again in a square of kConfirmScale × its size about it, where it fills about
+  // a third of the detector's input; only a face found there again (overlapping it) stands, and
+  // that detection replaces it. Small non-faces that score in one tile seldom score in the other
+  // view (on the face-free images: a 38-px box on a motorcycle at 0.82).
+  const float side = kConfirmScale * std::max(face.box.width, face.box.height);
+  const cv::Rect around =
+      cv::Rect(cv::Rect2f(face.box.x + 0.5f * face.box.width - 0.5f * side,
+                          face.box.y + 0.5f * face.box.height - 0.5f * side, side, side)) &
+      cv::Rect(0, 0, image.cols, image.rows);
+  for (const FaceBox& again : detector_->detect(image, around))
+    if (iou(again.box, face.box) > 0.3f) return true;
+  return false;
+}
+
 std::vector<FaceBox> FaceAnalyzer::search(const cv::Mat& image) {
   const cv::Rect whole(0, 0, image.cols, image.rows);
   std::vector<FaceBox> boxes = detector_->detect(image, whole);
@@ -235,7 +253,8 @@ std::vector<FaceBox> FaceAnalyzer::search(const cv::Mat& image) {
   // 30% (144 px on 640×480: 6×4), where a face of 35–50 px (2–3 m from the lab camera) fills
   // the quarter of the tile BlazeFace's short-range model needs. The fine tiles see more of what
   // only looks like a face (on the face-free images a score of 0.78–0.82 at 23–38 px), so there
-  // a face must be vision.min_face_px wide and score at least kFineTileScore.
+  // a face must score at least kFineTileScore, and one narrower than vision.min_face_px must be
+  // found again in a closer view (confirmed_small).
   for (const double share : {0.6, 0.3}) {
     const bool fine = share < 0.5;
     const int side = std::max(64, static_cast<int>(share * std::min(image.cols, image.rows)));
@@ -247,20 +266,33 @@ std::vector<FaceBox> FaceAnalyzer::search(const cv::Mat& image) {
       for (int i = 0; i < n; ++i) s.push_back((extent - side) * i / (n - 1));
       return s;
     };
+    std::vector<cv::Rect> tiles;
     for (int y : starts(image.rows))
-      for (int x : starts(image.cols))
-        for (const FaceBox& f : detector_->detect(image, cv::Rect(x, y, side, side) & whole)) {
-          if (fine && (f.score < kFineTileScore ||
-                       std::min(f.box.width, f.box.height) < static_cast<float>(options_.min_face_px)))
-            continue;
-          bool dup = false;
-          for (FaceBox& g : boxes)
-            if (iou(f.box, g.box) > 0.3f) {
-              dup = true;
-              if (f.score > g.score) g = f;
-            }
-          if (!dup) boxes.push_back(f);
-        }
+      for (int x : starts(image.cols)) tiles.emplace_back(cv::Rect(x, y, side, side) & whole);
+    // Video: the fine tiles in turn, fine_tiles_per_frame a frame.
+    std::size_t first = 0, count = tiles.size();
+    if (fine && options_.fine_tiles_per_frame > 0 &&
+        static_cast<std::size_t>(options_.fine_tiles_per_frame) < tiles.size()) {
+      first = fine_cursor_ % tiles.size();
+      count = static_cast<std::size_t>(options_.fine_tiles_per_frame);
+      fine_cursor_ = first + count;
+    }
+    for (std::size_t t = 0; t < count; ++t)
+      for (const FaceBox& cand : detector_->detect(image, tiles[(first + t) % tiles.size()])) {
+        if (fine && cand.score < kFineTileScore) continue;
+        FaceBox f = cand;
+        if (fine &&
+            std::min(f.box.width, f.box.height) < static_cast<float>(options_.min_face_px) &&
+            !confirmed_small(image, f))
+          continue;
+        bool dup = false;
+        for (FaceBox& g : boxes)
+          if (iou(f.box, g.box) > 0.3f) {
+            dup = true;
+            if (f.score > g.score) g = f;
+          }
+        if (!dup) boxes.push_back(f);
+      }
     if (!boxes.empty()) break;
   }
   return boxes;

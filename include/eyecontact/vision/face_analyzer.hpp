@@ -33,6 +33,11 @@ struct AnalyzerOptions {
   // dlib 68: average the fit with the fit on the mirrored face (Dlib68Landmarker;
   // vision.mirror_landmarks).
   bool mirror_average = VisionConfig{}.mirror_landmarks;
+  // How many of the fine search tiles (FaceAnalyzer::search) one call looks at: 0 all of them (a
+  // still image, the single-frame benchmark); video takes the next ones in turn each frame, so
+  // that a frame without a face costs about a camera period (kVideoFineTilesPerFrame).
+  int fine_tiles_per_frame = 0;
+  static constexpr int kVideoFineTilesPerFrame = 6;
 
   // The head tracker's options, and the forehead camera's (its own detector and thresholds).
   static AnalyzerOptions head(const VisionConfig& v);
@@ -68,6 +73,9 @@ class FaceAnalyzer {
  private:
   FaceResult analyze_face(const cv::Mat& gray, const FaceBox& face, const CameraIntrinsics& k);
   std::vector<FaceBox> search(const cv::Mat& image);
+  // A small face from a fine tile, found again in a closer view about it (which replaces it).
+  bool confirmed_small(const cv::Mat& image, FaceBox& face);
+  std::size_t fine_cursor_ = 0;  // the next fine tile (fine_tiles_per_frame)
 
   AnalyzerOptions options_;
   std::unique_ptr<FaceDetector> detector_;

@@ -20,7 +20,11 @@
 namespace eyecontact::vision {
 
 struct HeadTrackerOptions {
-  AnalyzerOptions analyzer;
+  AnalyzerOptions analyzer = [] {
+    AnalyzerOptions a;
+    a.fine_tiles_per_frame = AnalyzerOptions::kVideoFineTilesPerFrame;  // video
+    return a;
+  }();
   // Defaults are the config's (vision.*); from_config() is the one mapping.
   double roi_scale = VisionConfig{}.roi_scale;
   int hold_frames = VisionConfig{}.hold_frames;

@@ -60,7 +60,8 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
   std::vector<std::unique_ptr<vision::FaceAnalyzer>> analyzers;
   std::unique_ptr<vision::FaceAnalyzer> portrait_analyzer;
   try {
-    const vision::AnalyzerOptions ao = vision::AnalyzerOptions::head(config.vision);
+    vision::AnalyzerOptions ao = vision::AnalyzerOptions::head(config.vision);
+    ao.fine_tiles_per_frame = 0;  // a single frame: every tile (the daemon spreads them over frames)
     for (int j = 0; j < jobs; ++j) analyzers.push_back(std::make_unique<vision::FaceAnalyzer>(ao));
     // Textures: BlazeFace + dlib on the portrait, whatever detector is benchmarked.
     vision::AnalyzerOptions po = ao;

@@ -14,6 +14,7 @@
 #include "eyecontact/core/embedded_configs.hpp"
 #include "eyecontact/vision/face_analyzer.hpp"
 #include "eyecontact/vision/head_pose.hpp"
+#include "eyecontact/vision/head_tracker.hpp"
 #include "photos.hpp"
 
 namespace eyecontact::vision {
@@ -62,6 +63,52 @@ TEST_F(RenderedHead, AFrontalHeadsLandmarksLandOnTheirVertices) {
   EXPECT_LT(mean_px, 3.0);  // of a face 80 px wide; measured 2.4
   EXPECT_NEAR(rad_to_deg(f.pose.yaw_rad), 0.0, 3.0);
   EXPECT_NEAR(rad_to_deg(f.pose.roll_rad), 0.0, 2.0);
+}
+
+// A head 3 m from the lab camera is 25–30 px wide, below vision.min_face_px (40): BlazeFace's fine
+// tiles find it at a score of 0.8–0.85, as they find a few small non-faces (the face-free images'
+// test, test_vision_recall.cpp); such a face stands only when a second look in a square 3.5× its
+// size about it finds it again. Before that check, no face at 3 m was taken.
+TEST_F(RenderedHead, AHeadThreeMetresAwayIsFound) {
+  const CameraIntrinsics k = CameraIntrinsics::from_hfov(640, 480, deg_to_rad(60.0));
+  sim::HeadRenderer r(640, 480, k);
+  cv::Mat img;
+  int found = 0;
+  const double yaws[] = {-30.0, -15.0, 0.0, 15.0, 30.0};
+  for (const double yaw : yaws) {
+    const HeadPose truth =
+        pose_from_camera_angles(Eigen::Vector3d(3.0, 0.1, 0.0), deg_to_rad(yaw), 0, 0);
+    r.render(*texture_, truth.rotation, truth.position_m, sim::RenderLook::flat(), img);
+    const auto faces = analyzer_->analyze(img, k);
+    if (faces.empty()) continue;
+    ++found;
+    const FaceResult& f = faces.front();
+    EXPECT_LT(f.detection.box.width, 40.0f) << yaw;
+    EXPECT_LT(std::abs(rad_to_deg(f.pose.yaw_rad) - yaw), 15.0) << yaw;
+    EXPECT_NEAR(f.pose.position_m.x(), 3.0, 0.45) << yaw;
+  }
+  EXPECT_GE(found, 4) << "of 5 heads at 3 m";
+}
+
+// Video spreads the fine tiles over frames (AnalyzerOptions::fine_tiles_per_frame: 6 of the 24 a
+// frame, so a frame without a face costs about a camera period, not three): the tracker finds the
+// head at 3 m within 4 frames, then keeps it in its region.
+TEST_F(RenderedHead, TheTrackerFindsAHeadThreeMetresAwayWithinFourFrames) {
+  const CameraIntrinsics k = CameraIntrinsics::from_hfov(640, 480, deg_to_rad(60.0));
+  sim::HeadRenderer r(640, 480, k);
+  HeadTracker tracker{HeadTrackerOptions{}};
+  cv::Mat img;
+  const HeadPose truth = pose_from_camera_angles(Eigen::Vector3d(3.0, -0.4, 0.1), 0, 0, 0);
+  int first = -1, visible = 0;
+  for (int i = 0; i < 16; ++i) {
+    r.render(*texture_, truth.rotation, truth.position_m, sim::RenderLook::random(i + 1), img);
+    const HeadFrame f = tracker.update(img, from_seconds(i / 30.0), k);
+    if (f.observation.visible && first < 0) first = i;
+    if (first >= 0 && f.observation.visible) ++visible;
+  }
+  ASSERT_GE(first, 0) << "not found in 16 frames";
+  EXPECT_LT(first, 4);
+  EXPECT_EQ(visible, 16 - first) << "lost after frame " << first;
 }
 
 // A mirrored head (the mirror pose, the mirrored texture) gives the mirrored pose: yaw and roll
