@@ -69,6 +69,8 @@ constexpr float kFineTileScore = 0.8f;
 constexpr float kConfirmScale = 3.5f;
 // How much further round the keypoints must put a head than the 68-point fit (wide yaw).
 const double kWideYawMargin = deg_to_rad(15.0);
+// How far beyond the FDM's yaw limit the keypoints' pose may put a face the fit calls frontal.
+const double kKeypointFrontalMargin = deg_to_rad(12.0);
 
 cv::Point2f inner_centroid(const std::array<cv::Point2f, 68>& l) {
   cv::Point2f c(0, 0);
@@ -204,8 +206,8 @@ FaceResult FaceAnalyzer::analyze_face(const cv::Mat& gray, const FaceBox& face,
   // its fit back toward frontal (on rendered heads at 80° its yaw reads 30–40°), while the
   // detector's six keypoints (eyes, nose, mouth, ears) keep their geometry. When they put the head
   // beyond the wide-yaw limit and further round than the fit does, their pose is the better one.
-  if (r.pose.quality == PoseQuality::kFine && face.has_keypoints) {
-    const HeadPose kp = solve_pose_keypoints(face.keypoints, k);
+  const HeadPose kp = face.has_keypoints ? solve_pose_keypoints(face.keypoints, k) : HeadPose{};
+  if (r.pose.quality == PoseQuality::kFine) {
     if (kp.quality != PoseQuality::kNone && std::abs(kp.yaw_rad) > options_.wide_yaw_rad &&
         std::abs(kp.yaw_rad) > std::abs(r.pose.yaw_rad) + kWideYawMargin) {
       r.pose = kp;
@@ -222,17 +224,23 @@ FaceResult FaceAnalyzer::analyze_face(const cv::Mat& gray, const FaceBox& face,
                                                                    : q),
                             0.0, 1.0);
   // Without a pose (a cascade and no landmarker) the FDM trusts the frontal cascade alone, as the
-  // paper did.
+  // paper did. With one, the keypoints' pose must not contradict it: the 68-point fit reads a
+  // head turned 40–70° from the camera as turned ≈ 15° (it pulls toward frontal), the keypoints
+  // as turned 30° or more (docs/vision.md, "Rendered benchmark"), so a head they put more than
+  // kKeypointFrontalMargin beyond the frontal limit is not frontal.
+  const bool keypoints_agree =
+      kp.quality == PoseQuality::kNone ||
+      std::abs(kp.sight_yaw_rad) <= options_.frontal_max_yaw_rad + kKeypointFrontalMargin;
   r.frontal = r.pose.quality == PoseQuality::kNone ? !face.has_keypoints && !face.profile
-                                                   : is_frontal(r.pose);
+                                                   : is_frontal(r.pose) && keypoints_agree;
   return r;
 }
 
-bool FaceAnalyzer::confirmed_small(const cv::Mat& image, FaceBox& face) {
+bool FaceAnalyzer::confirmed_small(const cv::Mat& image, const FaceBox& face) {
   // A face below vision.min_face_px in a fine tile (a person 2.5–3.5 m from the lab camera: 25–40
   // px) is looked at again in a square of kConfirmScale × its size about it, where it fills about
-  // a third of the detector's input; only a face found there again (overlapping it) stands, and
-  // that detection replaces it. Small non-faces that score in one tile seldom score in the other
+  // a third of the detector's input; only a face found there again (overlapping it) stands; the
+  // tile's detection is kept. Small non-faces that score in one tile seldom score in the other
   // view (on the face-free images: a 38-px box on a motorcycle at 0.82).
   const float side = kConfirmScale * std::max(face.box.width, face.box.height);
   const cv::Rect around =
@@ -278,9 +286,8 @@ std::vector<FaceBox> FaceAnalyzer::search(const cv::Mat& image) {
       fine_cursor_ = first + count;
     }
     for (std::size_t t = 0; t < count; ++t)
-      for (const FaceBox& cand : detector_->detect(image, tiles[(first + t) % tiles.size()])) {
-        if (fine && cand.score < kFineTileScore) continue;
-        FaceBox f = cand;
+      for (const FaceBox& f : detector_->detect(image, tiles[(first + t) % tiles.size()])) {
+        if (fine && f.score < kFineTileScore) continue;
         if (fine &&
             std::min(f.box.width, f.box.height) < static_cast<float>(options_.min_face_px) &&
             !confirmed_small(image, f))

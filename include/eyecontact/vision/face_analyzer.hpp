@@ -73,8 +73,8 @@ class FaceAnalyzer {
  private:
   FaceResult analyze_face(const cv::Mat& gray, const FaceBox& face, const CameraIntrinsics& k);
   std::vector<FaceBox> search(const cv::Mat& image);
-  // A small face from a fine tile, found again in a closer view about it (which replaces it).
-  bool confirmed_small(const cv::Mat& image, FaceBox& face);
+  // Whether a small face from a fine tile is found again in a closer view about it.
+  bool confirmed_small(const cv::Mat& image, const FaceBox& face);
   std::size_t fine_cursor_ = 0;  // the next fine tile (fine_tiles_per_frame)
 
   AnalyzerOptions options_;

@@ -162,9 +162,18 @@ TEST(RenderedCameras, TheRealHdtmAndFdmSeeTheRenderedParticipant) {
   int frontal = 0;
   for (int i = 0; i < 20; ++i) frontal += cams.forehead_camera(p, forehead) ? 1 : 0;
   EXPECT_GE(frontal, 19) << "of 20 frames";
-  // Not asserted, because it does not hold yet: looking 40° or 70° to the side of MR, the FDM
-  // still reads the rendered head as frontal (the 68-point fit pulls a turned head back to
-  // ≈ 15° of yaw from the forehead camera); docs/vision.md, "Rendered benchmark".
+  // Looking 40° to either side of MR: not frontal. The 68-point fit alone pulled the head turned
+  // 40° to its left back to 12° of yaw from the forehead camera and called it frontal; the
+  // keypoints' pose (37°) now vetoes that (docs/vision.md, "Rendered benchmark"). Not asserted,
+  // because it does not hold: turned 70° to its left, both read the side of the head as a face
+  // turned 11–13° (a 103-px box on a 60-px face); turned 70° to its right, −63° (not frontal).
+  const double at_mr = p.head_yaw_rad;
+  for (const double away : {-70.0, -40.0, 40.0}) {
+    p.head_yaw_rad = at_mr + deg_to_rad(away);
+    int called_frontal = 0;
+    for (int i = 0; i < 20; ++i) called_frontal += cams.forehead_camera(p, forehead) ? 1 : 0;
+    EXPECT_LE(called_frontal, 2) << "of 20 frames, looking " << away << "° from MR";
+  }
   p.head_yaw_rad = kPi;  // the person camera
   HeadObservation o;
   for (int i = 0; i < 10; ++i) o = cams.person_camera(p, from_seconds(i / 30.0));
