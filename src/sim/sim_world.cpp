@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "eyecontact/core/logging.hpp"
 #include "eyecontact/core/record.hpp"
 #include "eyecontact/sim/rendered_cameras.hpp"
 #include "eyecontact/vision/head_tracker.hpp"
@@ -25,7 +26,12 @@ SimWorld::SimWorld(const Config& config, SharedScene& scene, Clock& clock)
     rendered_ = std::make_unique<sim::RenderedCameras>(config, config.sim.seed);
 }
 
-SimWorld::~SimWorld() = default;
+SimWorld::~SimWorld() {
+  if (dropped_frames_ > 0)
+    logging::get("sim")->info("simulated cameras: {} frames passed unseen (the camera thread was "
+                              "behind the clock)",
+                              dropped_frames_);
+}
 
 void SimWorld::attach(LatestBox<SpeechHeard>& speech, LatestBox<EyesShown>& eyes,
                       LatestBox<GazeObservation>& gaze, RecordSink* records, Nanos origin) {
@@ -47,8 +53,19 @@ bool SimWorld::read(HeadObservation& out, std::chrono::milliseconds timeout) {
     return false;
   }
   if (next_frame_ > now) clock_.sleep_until(next_frame_);
+  // A frame or more behind: the missed frames pass unseen (see the header).
+  while (clock_.now() - next_frame_ >= frame_) {
+    step(next_frame_, nullptr);
+    next_frame_ += frame_;
+    ++dropped_frames_;
+  }
   const Nanos stamp = next_frame_;
   next_frame_ += frame_;
+  step(stamp, &out);
+  return true;
+}
+
+void SimWorld::step(Nanos stamp, HeadObservation* out) {
   // What the robot's devices did, as the participant perceives it.
   const PanReading head = ptu_view_ ? ptu_view_(stamp) : PanReading{};
   if (speech_ != nullptr) speech_->take(heard_);
@@ -74,6 +91,13 @@ bool SimWorld::read(HeadObservation& out, std::chrono::milliseconds timeout) {
   const sim::ParticipantState& truth = participant_.step(in, dt_s);
   const std::size_t n = sim::scene_people(truth, scene_params_, people_);
   scene_.set_ellipses(std::span<const scip::SceneEllipse>(people_.data(), n));
+  if (out == nullptr) {  // a frame the cameras miss
+    if (records_ != nullptr && frames_++ % 3 == 0) {
+      Record r = sim::make_truth_record(to_seconds(stamp - origin_), truth);
+      records_->submit(r);
+    }
+    return;
+  }
   if (gaze_ != nullptr) {
     GazeObservation g;
     g.stamp = stamp;
@@ -94,8 +118,8 @@ bool SimWorld::read(HeadObservation& out, std::chrono::milliseconds timeout) {
   }
   if (rendered_) {
     // The robot's own HDTM on the rendered frame: its observation, as the camera thread's.
-    out = rendered_->person_camera(truth, stamp);
-    return true;
+    *out = rendered_->person_camera(truth, stamp);
+    return;
   }
   const HeadObservation seen = head_sensor_.observe(truth, stamp, dt_s);
   vision::HeadDatagram d;
@@ -110,12 +134,11 @@ bool SimWorld::read(HeadObservation& out, std::chrono::milliseconds timeout) {
   d.roll_rad = seen.roll_rad;
   d.confidence = seen.confidence;
   const std::string bytes = vision::encode_head_datagram(d);
-  if (!head_input_.on_datagram(std::span<const char>(bytes.data(), bytes.size()), stamp, out)) {
+  if (!head_input_.on_datagram(std::span<const char>(bytes.data(), bytes.size()), stamp, *out)) {
     // The encoder and the parser disagree: a bug, never a simulated fault. Say so loudly.
     throw std::logic_error(std::string("simulated head datagram rejected: ") +
                            std::string(vision::to_string(head_input_.last_error())));
   }
-  return true;
 }
 
 }  // namespace eyecontact

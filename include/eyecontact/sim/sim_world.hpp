@@ -71,12 +71,21 @@ class SimWorld final : public HeadSource {
   void attach(LatestBox<SpeechHeard>& speech, LatestBox<EyesShown>& eyes,
               LatestBox<GazeObservation>& gaze, RecordSink* records, Nanos origin);
 
-  // One camera frame: waits for its time, steps the world, returns the head observation.
+  // One camera frame: waits for its time, steps the world, returns the head observation. A
+  // camera does not queue frames its reader has no time for: when this thread is a frame or more
+  // behind the clock (the rendered camera's renders and vision slower than 30 Hz), the world
+  // steps through the missed frames without the cameras (the participant, the laser scene and
+  // the truth records keep their rate) and only the newest is seen. Never in lockstep, where
+  // the clock waits for the thread.
   bool read(HeadObservation& out, std::chrono::milliseconds timeout) override;
 
   const sim::ParticipantState& truth() const { return participant_.state(); }
+  // Frames the cameras did not see because the thread was behind (read()).
+  std::uint64_t dropped_frames() const { return dropped_frames_; }
 
  private:
+  // The world at `stamp`; with `out`, the cameras' view of it too.
+  void step(Nanos stamp, HeadObservation* out);
   sim::SimRoom room_;
   sim::VirtualParticipant participant_;
   sim::HeadSensor head_sensor_;
@@ -104,6 +113,7 @@ class SimWorld final : public HeadSource {
   sim::RobotPerception perception_;
   std::array<scip::SceneEllipse, 2> people_{};
   int frames_ = 0;
+  std::uint64_t dropped_frames_ = 0;
 };
 
 }  // namespace eyecontact
