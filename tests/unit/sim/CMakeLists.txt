@@ -9,6 +9,7 @@ eyecontact_test(test_sim
     ${CMAKE_CURRENT_SOURCE_DIR}/test_perception.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_rigs.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_head_renderer.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_sim_world.cpp
   DEPENDS eyecontact::sim eyecontact::tracking opencv_calib3d
   TIMEOUT 300)
 
