@@ -178,7 +178,9 @@ TEST(Ros2Interop, FastDdsSeesTheSessionAndDrivesIt) {
     EXPECT_NEAR(h["yaw_deg"].get<double>(), -80.0, 0.01);
     EXPECT_NEAR(h["pitch_deg"].get<double>(), 0.0, 0.01);
   }
-  expect_tail(heads, of_type(samples, "topic", "head"), 5, [&](const json& r, const json& s) {
+  // ≤ 10 Hz; as for the bodies, up to a second may pass before the peer's reader is matched (under
+  // ASan with the whole suite running: 8 records).
+  expect_tail(heads, of_type(samples, "topic", "head"), 10, [&](const json& r, const json& s) {
     return same_stamp(r, s) && s["visible"] == true && near(deg(r, "yaw_deg"), s["yaw_rad"], 1e-6);
   }, "head");
 
