@@ -128,7 +128,7 @@ vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; d
     lbp: /usr/share/opencv4/lbpcascades/lbpcascade_frontalface_improved.xml
     profile: /usr/share/opencv4/haarcascades/haarcascade_profileface.xml
   score_threshold: 0.75   # 0.05 … 0.999: BlazeFace score threshold (MediaPipe: 0.75)
-  min_face_px: 40         # 12 … 2000: smallest face box
+  min_face_px: 40         # 12 … 2000: smallest face box (one down to half of it must be found again up close)
   roi_scale: 2.0          # 1.2 … 5: while tracking, search this many face boxes around the last
   hold_frames: 3          # 0 … 300: a lost head is held this many frames, then "not visible"
   wide_yaw_deg: 45        # 10 … 90: beyond this |yaw| the 68-point pose is reported coarse

@@ -434,7 +434,8 @@ void describe(V& v, Config& c) {
     });
     v.number("score_threshold", vc.score_threshold, 0.05, 0.999, "",
              "BlazeFace detection score threshold");
-    v.integer("min_face_px", vc.min_face_px, 12, 2000, "smallest face box, pixels");
+    v.integer("min_face_px", vc.min_face_px, 12, 2000,
+              "smallest face box, pixels (one down to half of it must be found again up close)");
     v.number("roi_scale", vc.roi_scale, 1.2, 5.0, "", "tracking region, times the last face box");
     v.integer("hold_frames", vc.hold_frames, 0, 300,
               "frames a lost head is held before it is reported not visible");

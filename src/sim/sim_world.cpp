@@ -91,13 +91,11 @@ void SimWorld::step(Nanos stamp, HeadObservation* out) {
   const sim::ParticipantState& truth = participant_.step(in, dt_s);
   const std::size_t n = sim::scene_people(truth, scene_params_, people_);
   scene_.set_ellipses(std::span<const scip::SceneEllipse>(people_.data(), n));
-  if (out == nullptr) {  // a frame the cameras miss
-    if (records_ != nullptr && frames_++ % 3 == 0) {
-      Record r = sim::make_truth_record(to_seconds(stamp - origin_), truth);
-      records_->submit(r);
-    }
-    return;
+  if (records_ != nullptr && frames_++ % 3 == 0) {
+    Record r = sim::make_truth_record(to_seconds(stamp - origin_), truth);
+    records_->submit(r);
   }
+  if (out == nullptr) return;  // a frame the cameras miss
   if (gaze_ != nullptr) {
     GazeObservation g;
     g.stamp = stamp;
@@ -111,10 +109,6 @@ void SimWorld::step(Nanos stamp, HeadObservation* out) {
     }
     g.confidence = g.crossing ? 1.0 : 0.0;
     gaze_->publish(g);
-  }
-  if (records_ != nullptr && frames_++ % 3 == 0) {
-    Record r = sim::make_truth_record(to_seconds(stamp - origin_), truth);
-    records_->submit(r);
   }
   if (rendered_) {
     // The robot's own HDTM on the rendered frame: its observation, as the camera thread's.

@@ -6,8 +6,8 @@
 // Clock when grab() returns. Live devices: frames missing by their stamps (a gap of more than
 // 1.5 periods) are counted as dropped; frames a live source queued while the previous one was
 // being processed are passed over, so read() gives the newest (a stream read at 5 Hz lags by at
-// most a frame, not by all the frames since it started); a device that stops delivering is closed and reopened
-// every reconnect_interval_s. Files and sequences are paced at the configured fps on the clock (so
+// most a frame, not by all the frames since it started); a device that stops delivering is
+// closed and reopened every reconnect_interval_s. Files and sequences are paced at the configured fps on the clock (so
 // the daemon sees camera-like timing; a VirtualClock makes that instantaneous) and end once.
 // Threading: one thread (the camera-capture thread) calls everything.
 
