@@ -120,6 +120,9 @@ vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; d
   mirror_landmarks: true  # dlib68: average the fit with the mirrored face's (mirror-symmetric
                           # landmarks, 0-40 % less per-frame pose noise) for one more fit
                           # (≈3.5 ms a frame here)
+  pose: pnp               # pnp (solvePnP on the mean face) | learned (a network that corrects
+                          # the PnP angles, trained on rendered heads of one shape: better on
+                          # them, not yet shown on people; docs/vision.md)
   models:                 # relative paths: this file's folder, cwd, $EYECONTACT_MODEL_DIR,
                           # <prefix>/share/eyecontact (installed), then the source tree
     blazeface: models/blazeface/face_detection_front_128x128_barracuda.onnx  # tools/fetch-models

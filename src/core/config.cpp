@@ -43,6 +43,8 @@ constexpr std::array<std::pair<std::string_view, FaceDetectorKind>, 3> kFaceDete
     {"lbp", FaceDetectorKind::kLbp}}};
 constexpr std::array<std::pair<std::string_view, LandmarkKind>, 2> kLandmarkKinds{{
     {"dlib68", LandmarkKind::kDlib68}, {"keypoints", LandmarkKind::kKeypoints}}};
+constexpr std::array<std::pair<std::string_view, PoseSolverKind>, 2> kPoseSolvers{{
+    {"learned", PoseSolverKind::kLearned}, {"pnp", PoseSolverKind::kPnp}}};
 
 template <class E, std::size_t N>
 std::string_view name_of(const std::array<std::pair<std::string_view, E>, N>& table, E e) {
@@ -425,6 +427,9 @@ void describe(V& v, Config& c) {
               "profile cascade around a lost face (coarse wide yaw)");
     v.boolean("mirror_landmarks", vc.mirror_landmarks,
               "dlib68: average the fit with the mirrored face's (less pose noise, +1 fit)");
+    v.choice("pose", vc.pose, kPoseSolvers,
+             "head pose from the landmarks: pnp (solvePnP on the mean face) or learned (the "
+             "built-in correction trained on rendered heads)");
     v.section("models", "model files (tools/fetch-models, tools/install-deps)", [&] {
       v.text("blazeface", vc.models.blazeface, "BlazeFace front 128x128 ONNX", check_not_empty);
       v.text("dlib68", vc.models.dlib68, "dlib 68-point shape predictor", check_not_empty);

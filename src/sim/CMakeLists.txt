@@ -6,5 +6,6 @@
 eyecontact_module(sim
   SOURCES room.cpp participant.cpp sensors.cpp fault_plan.cpp lab.cpp perception.cpp sim_world.cpp
           fault_injector.cpp emulated_rig.cpp lockstep_rig.cpp head_renderer.cpp head_benchmark.cpp rendered_cameras.cpp
+          pose_training.cpp
   DEPENDS eyecontact::core eyecontact::devices eyecontact::behaviour eyecontact::vision
           eyecontact::runtime)

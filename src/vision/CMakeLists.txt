@@ -18,6 +18,7 @@ eyecontact_module(vision
     ${CMAKE_CURRENT_SOURCE_DIR}/face_detector.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/landmarks.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/head_pose.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/pose_regressor.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/face_analyzer.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/head_tracker.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/frontal_face.cpp

@@ -15,6 +15,7 @@ AnalyzerOptions AnalyzerOptions::head(const VisionConfig& v) {
   o.landmarks = v.landmarks;
   o.profile_fallback = v.profile_fallback;
   o.mirror_average = v.mirror_landmarks;
+  o.pose = v.pose;
   o.models = v.models;
   o.score_threshold = static_cast<float>(v.score_threshold);
   o.min_face_px = v.min_face_px;
@@ -149,6 +150,18 @@ FaceAnalyzer::FaceAnalyzer(const AnalyzerOptions& options) : options_(options) {
         resolve(options.models.dlib68, "vision.models.dlib68"), options.mirror_average);
     models_.emplace_back("dlib68");
   }
+  if (options.pose == PoseSolverKind::kLearned && landmarker_) {
+    if (options.pose_model.empty()) {
+      regressor_ = &PoseRegressor::builtin();
+    } else {
+      try {
+        own_regressor_ = PoseRegressor::load(options.pose_model);
+      } catch (const std::runtime_error& e) {
+        throw ModelError(e.what());
+      }
+      regressor_ = &*own_regressor_;
+    }
+  }
   if (options.profile_fallback) {
     CascadeOptions c;
     c.model_path = resolve(options.models.profile, "vision.models.profile");
@@ -189,25 +202,37 @@ FaceResult FaceAnalyzer::analyze_face(const cv::Mat& gray, const FaceBox& face,
       r.landmarks = landmarker_->fit(gray, box, image_roll(face));
     }
     r.has_landmarks = true;
-    r.pose = solve_pose_68(r.landmarks, k);
+    r.fit_pose = solve_pose_68(r.landmarks, k);
+    r.pose = r.fit_pose;
   }
+  if (face.has_keypoints) r.keypoint_pose = solve_pose_keypoints(face.keypoints, k);
+  const HeadPose& kp = r.keypoint_pose;
   double q = r.pose.quality == PoseQuality::kFine ? fit_quality(r.pose.reprojection_px, face_px)
                                                   : 0.0;
   // A bad 68-point fit (occlusion, wide yaw, a poor box) or no landmarker: fall back to the
   // detector's keypoints, a coarse pose.
-  if (q < 0.2 && face.has_keypoints) {
-    HeadPose coarse = solve_pose_keypoints(face.keypoints, k);
-    if (coarse.quality != PoseQuality::kNone) {
-      r.pose = coarse;
-      q = 0.4;
-    }
+  if (q < 0.2 && kp.quality != PoseQuality::kNone) {
+    r.pose = kp;
+    q = 0.4;
   }
-  // Wide yaw: beyond ~45° the 68-point model, trained on faces within about that range, pulls
-  // its fit back toward frontal (on rendered heads at 80° its yaw reads 30–40°), while the
-  // detector's six keypoints (eyes, nose, mouth, ears) keep their geometry. When they put the head
-  // beyond the wide-yaw limit and further round than the fit does, their pose is the better one.
-  const HeadPose kp = face.has_keypoints ? solve_pose_keypoints(face.keypoints, k) : HeadPose{};
-  if (r.pose.quality == PoseQuality::kFine) {
+  // The learned pose (pose_regressor.hpp), with the landmarks and the keypoints: the angles from
+  // the network, which sees both, the position from the fit (the keypoints' when it failed).
+  std::optional<PoseFeatures> features;
+  if (regressor_ && r.has_landmarks && face.has_keypoints)
+    features = pose_features(face, r.landmarks, r.fit_pose, kp);
+  if (features) {
+    const HeadPose& at = r.fit_pose.quality != PoseQuality::kNone ? r.fit_pose : kp;
+    if (at.quality != PoseQuality::kNone) {
+      r.pose = pose_from_sight_angles(at.position_m, regressor_->predict(*features),
+                                      PoseQuality::kFine);
+      r.pose.reprojection_px = at.reprojection_px;
+      q = std::max(q, 0.4);
+    }
+  } else if (r.pose.quality == PoseQuality::kFine) {
+    // PnP alone, wide yaw: beyond ~45° the 68-point model, trained on faces within about that
+    // range, pulls its fit back toward frontal (on rendered heads at 80° its yaw reads 30–40°),
+    // while the detector's six keypoints (eyes, nose, mouth, ears) keep their geometry. When they
+    // put the head beyond the wide-yaw limit and further round than the fit, theirs is better.
     if (kp.quality != PoseQuality::kNone && std::abs(kp.yaw_rad) > options_.wide_yaw_rad &&
         std::abs(kp.yaw_rad) > std::abs(r.pose.yaw_rad) + kWideYawMargin) {
       r.pose = kp;

@@ -7,6 +7,8 @@
 //   Searching  — the first frame / after a loss: the whole frame
 //   SearchingEmpty — no face anywhere: whole frame plus the 6 tiles, then the profile cascade is
 //                    not run (nothing was tracked)
+//   LearnedPose — vision.pose: learned's own cost per face: the features and the network on the
+//                    face and on its mirror image (PoseRegressor::predict), given the landmarks
 //   FdmFace / FdmEmpty — the forehead camera's FDM (FrontalFaceDetector: no tracking, every frame
 //                    is searched) on the same frame with and without the face
 #include <benchmark/benchmark.h>
@@ -18,6 +20,7 @@
 #include "eyecontact/vision/frontal_face.hpp"
 #include "eyecontact/vision/head_tracker.hpp"
 #include "eyecontact/vision/landmarks.hpp"
+#include "eyecontact/vision/pose_regressor.hpp"
 
 namespace {
 
@@ -108,6 +111,25 @@ FrontalFaceDetector& fdm() {
   }());
   return f;
 }
+
+void BM_LearnedPose(benchmark::State& state) {
+  const cv::Mat frame = camera_frame();
+  cv::setNumThreads(1);
+  FaceAnalyzer a(AnalyzerOptions{});
+  const std::vector<FaceResult> faces = a.analyze(frame, kK);
+  if (faces.empty() || !faces.front().has_landmarks) {
+    state.SkipWithError("no face");
+    return;
+  }
+  const FaceResult& f = faces.front();
+  const PoseRegressor& model = PoseRegressor::builtin();
+  for (auto _ : state) {
+    const auto x = pose_features(f.detection, f.landmarks, f.fit_pose, f.keypoint_pose);
+    SightAngles s = model.predict(*x);
+    benchmark::DoNotOptimize(s);
+  }
+}
+BENCHMARK(BM_LearnedPose)->Unit(benchmark::kMicrosecond);
 
 void BM_FdmFace(benchmark::State& state) {
   const cv::Mat frame = camera_frame();

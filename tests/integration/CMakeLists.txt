@@ -159,7 +159,15 @@ add_test(NAME eyecontact_head_benchmark_rendered
                  --json --config ${PROJECT_SOURCE_DIR}/tests/data/vision-defaults.yaml
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(eyecontact_head_benchmark_rendered PROPERTIES LABELS integration TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "{\"benchmark\":\"rendered\",\"detector\":\"blazeface\",\"frames\":78,\"textures\":\\[\"grace_hopper\"\\],\"bins\":\\[{\"yaw_deg\":-90\\.0,\"n\":6,\"detected\":[0-9.]+,\"fine\":[0-9.]+,\"mae_yaw_deg\":[0-9.]+,\"mae_pitch_deg\":[0-9.]+,\"mae_roll_deg\":[0-9.]+,\"bias_yaw_deg\":[-0-9.]+,\"bias_pitch_deg\":[-0-9.]+,\"bias_roll_deg\":[-0-9.]+,\"correct_side\":[0-9.]+}.*{\"yaw_deg\":90\\.0,\"n\":6,[^]]*\\],\"summary\":{\"detected_within_45\":0\\.[89][0-9]*,")
+  PASS_REGULAR_EXPRESSION "{\"benchmark\":\"rendered\",\"detector\":\"blazeface\",\"pose\":\"pnp\",\"frames\":78,\"textures\":\\[\"grace_hopper\"\\],\"bins\":\\[{\"yaw_deg\":-90\\.0,\"n\":6,\"detected\":[0-9.]+,\"fine\":[0-9.]+,\"mae_yaw_deg\":[0-9.]+,\"mae_pitch_deg\":[0-9.]+,\"mae_roll_deg\":[0-9.]+,\"bias_yaw_deg\":[-0-9.]+,\"bias_pitch_deg\":[-0-9.]+,\"bias_roll_deg\":[-0-9.]+,\"correct_side\":[0-9.]+}.*{\"yaw_deg\":90\\.0,\"n\":6,[^]]*\\],\"summary\":{\"detected_within_45\":0\\.[89][0-9]*,")
+# `eyecontact head --train-pose` (issue 20): a tiny training run writes a model file that the
+# benchmark loads (--pose-model: the learned pose) and runs with.
+add_test(NAME eyecontact_head_train_pose
+         COMMAND sh -c "\"$1\" head --train-pose \"$2/tiny-pose-model.txt\" --train-frames 24 --train-epochs 3 --jobs 1 --config \"$3\" && head -n 2 \"$2/tiny-pose-model.txt\" && \"$1\" head --benchmark rendered --quick --textures 1 --distance 1 --jobs 1 --json --config \"$3\" --pose-model \"$2/tiny-pose-model.txt\""
+                 sh $<TARGET_FILE:eyecontact> ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/tests/data/vision-defaults.yaml
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(eyecontact_head_train_pose PROPERTIES LABELS integration TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "eyecontact-pose-mlp 1\nprovenance eyecontact head --train-pose: [0-9]+ samples .*from 24 rendered frames, seed 11, 3 epochs, hidden 64x64, inputs the two PnP poses.*{\"benchmark\":\"rendered\",\"detector\":\"blazeface\",\"pose\":\"learned\",\"frames\":39,")
 # The ROS 2 bridge against Fast DDS (issue 21): a real-time session on loopback, the peer's
 # samples against events.jsonl, its override and head poses; the bridge off starts nothing.
 eyecontact_test(test_ros2_interop

@@ -122,6 +122,7 @@ struct BodyConfig {
 enum class HeadInput { kCamera, kUdp, kNone, kRos2 };
 enum class FaceDetectorKind { kBlazeFace, kHaar, kLbp };
 enum class LandmarkKind { kDlib68, kKeypoints };
+enum class PoseSolverKind { kLearned, kPnp };
 struct VisionCameraConfig {
   std::string device = "/dev/video0";  // V4L2 device, camera index, video file or image pattern
   int width_px = 640;
@@ -168,6 +169,10 @@ struct VisionConfig {
   LandmarkKind landmarks = LandmarkKind::kDlib68;
   bool profile_fallback = true;                  // profile cascade when the face is lost
   bool mirror_landmarks = true;                  // dlib68: average with the mirrored face's fit
+  // The head pose from the 68 landmarks and the keypoints: solvePnP on the mean face, or the
+  // learned correction of it (built in, vision/pose_regressor.hpp; trained on rendered heads of
+  // one shape, so opt-in until it is shown to hold on people: docs/vision.md).
+  PoseSolverKind pose = PoseSolverKind::kPnp;
   VisionModelsConfig models;
   double score_threshold = 0.75;                 // BlazeFace (MediaPipe's default)
   int min_face_px = 40;

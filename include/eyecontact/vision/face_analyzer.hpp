@@ -14,6 +14,7 @@
 #include "eyecontact/core/config.hpp"
 #include "eyecontact/vision/face_detector.hpp"
 #include "eyecontact/vision/landmarks.hpp"
+#include "eyecontact/vision/pose_regressor.hpp"
 #include "eyecontact/vision/types.hpp"
 
 namespace eyecontact::vision {
@@ -33,6 +34,11 @@ struct AnalyzerOptions {
   // dlib 68: average the fit with the fit on the mirrored face (Dlib68Landmarker;
   // vision.mirror_landmarks).
   bool mirror_average = VisionConfig{}.mirror_landmarks;
+  // The pose from the landmarks: the learned regressor (needs dlib68 and BlazeFace's keypoints;
+  // without them, PnP) or PnP alone (vision.pose). `pose_model`: a model file instead of the
+  // built-in one (`eyecontact head --benchmark --pose-model`; empty: built in).
+  PoseSolverKind pose = VisionConfig{}.pose;
+  std::string pose_model;
   // How many of the fine search tiles (FaceAnalyzer::search) one call looks at: 0 all of them (a
   // still image, the single-frame benchmark); video takes the next ones in turn each frame, so
   // that a frame without a face costs about a camera period (kVideoFineTilesPerFrame).
@@ -81,6 +87,8 @@ class FaceAnalyzer {
   std::unique_ptr<FaceDetector> detector_;
   std::unique_ptr<Dlib68Landmarker> landmarker_;
   std::unique_ptr<CascadeFaceDetector> profile_;
+  std::optional<PoseRegressor> own_regressor_;   // from options.pose_model
+  const PoseRegressor* regressor_ = nullptr;      // vision.pose: learned
   std::vector<std::string> models_;
   cv::Mat gray_;
 };

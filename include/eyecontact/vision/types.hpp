@@ -70,7 +70,9 @@ struct FaceResult {
   FaceBox detection;
   bool has_landmarks = false;
   std::array<cv::Point2f, 68> landmarks{};  // iBUG 300-W order (dlib)
-  HeadPose pose;
+  HeadPose pose;             // the pose reported (one of the below, or the learned pose)
+  HeadPose fit_pose;         // solvePnP on the 68 landmarks (kNone without them)
+  HeadPose keypoint_pose;    // solvePnP on BlazeFace's six keypoints (kNone without them)
   double confidence = 0.0;  // 0..1, combines the detector score and the pose quality
   bool frontal = false;     // FDM: |sight yaw| and |sight pitch| within the thresholds
 };

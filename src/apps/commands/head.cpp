@@ -220,6 +220,7 @@ int run_head(const HeadOptions& o) {
 EYECONTACT_COMMAND(add_head) {
   static HeadOptions o;
   static eyecontact::apps::HeadBenchmarkOptions b;
+  static eyecontact::apps::PoseTrainCommandOptions tr;
   auto* cmd = root.add_subcommand(
       "head", "find faces and head poses in images or videos (HDTM/FDM pipeline)");
   auto* inputs = cmd->add_option(
@@ -249,9 +250,9 @@ EYECONTACT_COMMAND(add_head) {
                   "ones (repeatable)")
       ->check(CLI::ExistingFile)
       ->needs(benchmark);
-  cmd->add_option("--jobs", b.jobs, "with --benchmark: worker threads (default: one per core)")
-      ->check(CLI::Range(1, 64))
-      ->needs(benchmark);
+  cmd->add_option("--jobs", b.jobs,
+                  "with --benchmark or --train-pose: worker threads (default: one per core)")
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--seed", b.seed, "with --benchmark: the looks' and placements' seed")
       ->needs(benchmark);
   cmd->add_option("--save-frames", b.save_frames,
@@ -260,6 +261,41 @@ EYECONTACT_COMMAND(add_head) {
   cmd->add_option("--save-every", b.save_every, "with --save-frames: every Nth frame (default 97)")
       ->check(CLI::Range(1, 1000000))
       ->needs(benchmark);
+  cmd->add_option("--pose", b.pose, "with --benchmark: the pose solver (default vision.pose)")
+      ->check(CLI::IsMember({"learned", "pnp"}))
+      ->needs(benchmark);
+  cmd->add_option("--pose-model", b.pose_model,
+                  "with --benchmark: a learned-pose model file (from --train-pose) instead of the "
+                  "built-in one (implies --pose learned)")
+      ->check(CLI::ExistingFile)
+      ->needs(benchmark);
+  auto* train = cmd->add_option(
+      "--train-pose", tr.out,
+      "render heads textured from packaged face photos other than the benchmark's, train the "
+      "learned pose on them and write the model to this file (docs/vision.md)");
+  train->excludes(inputs)->excludes(benchmark);
+  cmd->add_option("--train-frames", tr.frames, "with --train-pose: rendered frames (default 28000)")
+      ->check(CLI::Range(10, 1000000))
+      ->needs(train);
+  cmd->add_option("--train-epochs", tr.epochs, "with --train-pose: training epochs (default 150)")
+      ->check(CLI::Range(1, 100000))
+      ->needs(train);
+  cmd->add_option("--train-hidden", tr.hidden,
+                  "with --train-pose: hidden layer sizes, comma-separated (default 64,64)")
+      ->delimiter(',')
+      ->check(CLI::Range(2, 1024))
+      ->needs(train);
+  cmd->add_flag("--train-all-features", tr.all_features,
+                "with --train-pose: the network also sees the landmarks' and keypoints' "
+                "coordinates and the detector box, not only the two PnP poses")
+      ->needs(train);
+  cmd->add_option("--train-seed", tr.seed,
+                  "with --train-pose: the poses', looks' and weights' seed (default 11)")
+      ->needs(train);
+  cmd->add_option("--train-samples", tr.samples,
+                  "with --train-pose: a samples file, read when it exists (no rendering), written "
+                  "otherwise")
+      ->needs(train);
   cmd->add_option("--config", o.config,
                   "YAML config (the vision section); default: the embedded robot config");
   cmd->add_flag("--json", o.json,
@@ -280,8 +316,12 @@ EYECONTACT_COMMAND(add_head) {
       "The head of a video is in the room frame (frames.camera, vision.camera.pitch_deg).\n"
       "Exit codes: 0 ok; 1 an input cannot be read; 2 bad command line; 78 config error; 79 a "
       "model file is missing (run tools/fetch-models).");
-  cmd->callback([&ctx, benchmark, inputs] {
-    if (benchmark->count() > 0) {
+  cmd->callback([&ctx, benchmark, inputs, train] {
+    if (train->count() > 0) {
+      tr.config = o.config;
+      tr.jobs = b.jobs;
+      ctx.exit_code = eyecontact::apps::run_pose_training(tr);
+    } else if (benchmark->count() > 0) {
       b.config = o.config;
       b.json = o.json;
       ctx.exit_code = eyecontact::apps::run_head_benchmark(b);

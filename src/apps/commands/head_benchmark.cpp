@@ -9,11 +9,13 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <thread>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 
@@ -21,6 +23,7 @@
 #include "eyecontact/core/geometry.hpp"
 #include "eyecontact/media/media.hpp"
 #include "eyecontact/sim/head_benchmark.hpp"
+#include "eyecontact/sim/pose_training.hpp"
 #include "eyecontact/vision/head_tracker.hpp"
 #include "tool_config.hpp"
 
@@ -45,6 +48,9 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
   if (o.detector == "haar") config.vision.detector = FaceDetectorKind::kHaar;
   else if (o.detector == "lbp") config.vision.detector = FaceDetectorKind::kLbp;
   else if (o.detector == "blazeface") config.vision.detector = FaceDetectorKind::kBlazeFace;
+  if (!o.pose_model.empty()) config.vision.pose = PoseSolverKind::kLearned;  // a model to measure
+  if (o.pose == "pnp") config.vision.pose = PoseSolverKind::kPnp;
+  else if (o.pose == "learned") config.vision.pose = PoseSolverKind::kLearned;
   const std::string detector_name = config.vision.detector == FaceDetectorKind::kHaar  ? "haar"
                                     : config.vision.detector == FaceDetectorKind::kLbp ? "lbp"
                                                                                        : "blazeface";
@@ -62,6 +68,7 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
   try {
     vision::AnalyzerOptions ao = vision::AnalyzerOptions::head(config.vision);
     ao.fine_tiles_per_frame = 0;  // a single frame: every tile (the daemon spreads them over frames)
+    ao.pose_model = o.pose_model;
     for (int j = 0; j < jobs; ++j) analyzers.push_back(std::make_unique<vision::FaceAnalyzer>(ao));
     // Textures: BlazeFace + dlib on the portrait, whatever detector is benchmarked.
     vision::AnalyzerOptions po = ao;
@@ -142,6 +149,7 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
     nlohmann::ordered_json j;
     j["benchmark"] = "rendered";
     j["detector"] = detector_name;
+    j["pose"] = config.vision.pose == PoseSolverKind::kPnp ? "pnp" : "learned";
     j["frames"] = samples.size();
     j["textures"] = nlohmann::ordered_json::array();
     for (const auto& t : textures) j["textures"].push_back(t.name);
@@ -180,8 +188,9 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
     std::cout << j.dump() << "\n";
     return kExitOk;
   }
-  std::cout << fmt::format("rendered head-pose benchmark: {} frames, detector {}, textures", samples.size(),
-                           detector_name);
+  std::cout << fmt::format("rendered head-pose benchmark: {} frames, detector {}, pose {}, textures",
+                           samples.size(), detector_name,
+                           config.vision.pose == PoseSolverKind::kPnp ? "pnp" : "learned");
   for (const auto& t : textures) std::cout << " " << t.name;
   std::cout << fmt::format(", {:.1f} s\n", secs);
   std::cout << "  yaw    n  detected  fine   MAE yaw pitch  roll   bias yaw pitch  roll  correct side\n";
@@ -203,6 +212,132 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
         "|yaw| <= 75 MAE yaw {:.2f}; |yaw| > 75 correct side {:.1f}%\n",
         d, 100.0 * m.detected_45, m.mae_yaw_45, m.mae_pitch_45, m.mae_roll_45, m.mae_yaw_75,
         100.0 * m.correct_side_beyond_75);
+  return kExitOk;
+}
+
+namespace {
+
+// The samples file: "eyecontact-pose-samples 1 N", then per sample the features and the three
+// targets as raw little-endian doubles.
+constexpr const char* kSamplesMagic = "eyecontact-pose-samples 1";
+
+bool read_samples(const std::string& path, std::vector<vision::PoseSample>& out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::string magic;
+  std::size_t n = 0;
+  std::getline(in, magic);
+  if (magic != kSamplesMagic || !(in >> n) || in.get() != '\n' || n > 10'000'000) return false;
+  out.resize(n);
+  for (auto& s : out) {
+    in.read(reinterpret_cast<char*>(s.x.data()), sizeof(double) * vision::kPoseFeatures);
+    in.read(reinterpret_cast<char*>(s.y.data()), sizeof(double) * 3);
+  }
+  return static_cast<bool>(in);
+}
+
+void write_samples(const std::string& path, const std::vector<vision::PoseSample>& samples) {
+  std::ofstream out(path, std::ios::binary);
+  out << kSamplesMagic << "\n" << samples.size() << "\n";
+  for (const auto& s : samples) {
+    out.write(reinterpret_cast<const char*>(s.x.data()), sizeof(double) * vision::kPoseFeatures);
+    out.write(reinterpret_cast<const char*>(s.y.data()), sizeof(double) * 3);
+  }
+}
+
+}  // namespace
+
+int run_pose_training(const PoseTrainCommandOptions& o) {
+  const std::string me = "eyecontact head --train-pose";
+  std::optional<Config> loaded = load_tool_config(o.config);
+  if (!loaded) return kExitConfig;
+  Config config = *loaded;
+  config.vision.pose = PoseSolverKind::kPnp;  // the features never depend on a learned model
+  config.vision.detector = FaceDetectorKind::kBlazeFace;
+  config.vision.landmarks = LandmarkKind::kDlib68;
+  cv::setNumThreads(1);
+  std::vector<vision::PoseSample> samples;
+  std::string textures_line;
+  sim::PoseTrainingStats stats;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!o.samples.empty() && read_samples(o.samples, samples)) {
+    std::cerr << me << ": " << samples.size() << " samples read from " << o.samples << "\n";
+  } else {
+    std::string why;
+    const media::Plugin* media = media::plugin(&why);
+    if (media == nullptr) {
+      std::cerr << me << ": cannot read the photos without the media plugin: " << why << "\n";
+      return kExitFailure;
+    }
+    const int jobs = o.jobs > 0 ? o.jobs
+                                : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::unique_ptr<vision::FaceAnalyzer>> analyzers;
+    try {
+      vision::AnalyzerOptions ao = vision::AnalyzerOptions::head(config.vision);
+      ao.fine_tiles_per_frame = 0;
+      for (int j = 0; j < jobs; ++j) analyzers.push_back(std::make_unique<vision::FaceAnalyzer>(ao));
+    } catch (const vision::ModelError& e) {
+      std::cerr << me << ": " << e.what() << "\n";
+      return kExitModel;
+    }
+    std::vector<sim::FaceTexture> textures;
+    for (const auto& [name, path] : sim::training_photos()) {
+      const cv::Mat img = std::filesystem::exists(path) ? media->read_image(path) : cv::Mat();
+      if (img.empty()) {
+        std::cerr << me << ": warning: photo " << path << " cannot be read; skipped\n";
+        continue;
+      }
+      for (auto& t : sim::textures_from_photo(*analyzers.front(), name, img)) {
+        textures_line += (textures_line.empty() ? "" : " ") + t.name;
+        textures.push_back(std::move(t));
+      }
+    }
+    if (textures.empty()) {
+      std::cerr << me << ": no training photo gave a texture\n";
+      return kExitFailure;
+    }
+    std::cerr << me << ": " << textures.size() << " textures: " << textures_line << "\n";
+    sim::PoseTrainingOptions to;
+    to.frames = o.frames;
+    to.seed = o.seed;
+    const vision::CameraIntrinsics k =
+        vision::camera_intrinsics(config.vision.camera, to.width_px, to.height_px);
+    std::vector<vision::FaceAnalyzer*> ptrs;
+    for (auto& a : analyzers) ptrs.push_back(a.get());
+    samples = sim::render_pose_samples(textures, ptrs, k, to, &stats);
+    std::cerr << fmt::format("{}: {} frames rendered, {} samples ({} without a face, {} with a face "
+                             "elsewhere)\n",
+                             me, stats.frames, stats.samples, stats.missed, stats.elsewhere);
+    if (!o.samples.empty()) write_samples(o.samples, samples);
+  }
+  vision::PoseTrainOptions po;
+  po.epochs = o.epochs;
+  po.hidden = o.hidden;
+  po.use_points = o.all_features;
+  po.seed = o.seed;
+  vision::PoseTrainReport report;
+  vision::PoseRegressor model;
+  try {
+    model = vision::train_pose_regressor(samples, po, &report);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << me << ": " << e.what() << "\n";
+    return kExitFailure;
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  model.provenance = fmt::format(
+      "eyecontact head --train-pose: {} samples (and their mirror images) from {} rendered frames, "
+      "seed {}, {} epochs, hidden {}, inputs {}; training RMSE yaw {:.2f} deg",
+      report.samples, stats.frames > 0 ? std::to_string(stats.frames) : std::string("(a samples file's)"),
+      o.seed, po.epochs, fmt::join(po.hidden, "x"), po.use_points ? "all" : "the two PnP poses",
+      report.train_rmse_deg);
+  std::ofstream out(o.out);
+  out << model.save();
+  if (!out) {
+    std::cerr << me << ": cannot write " << o.out << "\n";
+    return kExitFailure;
+  }
+  std::cerr << fmt::format("{}: wrote {} ({} samples, training RMSE yaw {:.2f} deg, {:.0f} s)\n", me,
+                           o.out, report.samples, report.train_rmse_deg, secs);
   return kExitOk;
 }
 

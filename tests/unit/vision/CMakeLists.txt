@@ -14,6 +14,7 @@ eyecontact_test(test_vision
     ${CMAKE_CURRENT_SOURCE_DIR}/test_vision_recall.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_media.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/test_rendered_head.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_pose_regressor.cpp
   DEPENDS eyecontact::vision eyecontact::sim opencv_imgcodecs opencv_videoio
   TIMEOUT 300)
 # A media plugin with another ABI number, which test_media's loader test must refuse.

@@ -141,6 +141,47 @@ TEST_F(RenderedHead, AMirroredHeadGivesTheMirroredPose) {
   }
 }
 
+// The learned pose (vision.pose: learned) against PnP on the mean face (the fit
+// the analyzer also reports), on a portrait the model was not trained on: heads turned 20–60°
+// either way, pitched −15/0/15°, at 1.5 m under random looks. The PnP fit reads a turned head as
+// turned less; the learned pose must take a good part of that error away.
+TEST_F(RenderedHead, TheLearnedPoseReadsATurnedHeadBetterThanPnp) {
+  AnalyzerOptions o;
+  o.pose = PoseSolverKind::kLearned;
+  FaceAnalyzer learned_analyzer(o);
+  const CameraIntrinsics k{554.3, 554.3, 319.5, 240.0};
+  sim::HeadRenderer r(640, 480, k);
+  double learned = 0.0, pnp = 0.0, pitch = 0.0;
+  int n = 0, tried = 0;
+  for (const double yaw : {-60.0, -40.0, -20.0, 20.0, 40.0, 60.0})
+    for (const double p : {-15.0, 0.0, 15.0}) {
+      const HeadPose truth = pose_from_camera_angles(Eigen::Vector3d(1.5, 0.05, 0.02),
+                                                     deg_to_rad(yaw), deg_to_rad(p), 0.0);
+      cv::Mat img;
+      r.render(*texture_, truth.rotation, truth.position_m,
+               sim::RenderLook::random(static_cast<std::uint64_t>(100 + tried)), img);
+      const auto faces = learned_analyzer.analyze(img, k);
+      ++tried;
+      if (faces.empty() || faces.front().fit_pose.quality == PoseQuality::kNone) continue;
+      ++n;
+      const FaceResult& f = faces.front();
+      std::cout << fmt::format("  yaw {:+.0f} pitch {:+.0f}: learned {:+.1f}, PnP {:+.1f}\n", yaw, p,
+                               rad_to_deg(f.pose.yaw_rad), rad_to_deg(f.fit_pose.yaw_rad));
+      learned += std::abs(rad_to_deg(f.pose.yaw_rad) - yaw);
+      pnp += std::abs(rad_to_deg(f.fit_pose.yaw_rad) - yaw);
+      pitch += std::abs(rad_to_deg(f.pose.pitch_rad) - p);
+    }
+  ASSERT_GE(n, 14) << "of " << tried << " heads found";
+  learned /= n, pnp /= n, pitch /= n;
+  std::cout << fmt::format("{} of {} found; yaw MAE: learned {:.1f} deg, PnP {:.1f} deg; pitch MAE "
+                           "learned {:.1f} deg\n", n, tried, learned, pnp, pitch);
+  // Measured with the built-in model: learned 10.0°, PnP 15.3°; pitch 3.5°. This portrait is the
+  // benchmark's hardest: ±40° still reads 26–37°, ±60° 34–44°.
+  EXPECT_LT(learned, 12.0);
+  EXPECT_LT(learned, 0.75 * pnp);
+  EXPECT_LT(pitch, 6.0);
+}
+
 // The simulated lab's rendered cameras: the person camera's HDTM finds the seated participant's
 // head where it is; the forehead camera's FDM sees a frontal face when the participant looks at
 // MR.

@@ -142,6 +142,45 @@ TEST_F(Photos, MirroringNegatesYawAndRollKeepsPitch) {
   }
 }
 
+// The learned pose (vision.pose: learned, opt-in) on the real portraits, beside PnP's: what the
+// synthetic gap does to it (docs/vision.md, "The learned pose"). It was trained on rendered heads
+// of the mean face's shape, and a real face's shape moves PnP's angles in ways it never saw, so it
+// is looser than PnP under mirroring (its keypoint input is not mirror-symmetric either) and reads
+// every face's pitch lower. Measured with the built-in model: mirror |Δyaw| ≤ 1.6°, |Δpitch| ≤
+// 5.8°, |Δroll| ≤ 2.7°; against PnP 1.4–5.1° further round in yaw, 4.9–7.2° lower in pitch.
+TEST_F(Photos, TheLearnedPoseOnRealPortraits) {
+  AnalyzerOptions o;
+  o.pose = PoseSolverKind::kLearned;
+  FaceAnalyzer learned(o);
+  for (const Portrait& p : kPortraits) {
+    SCOPED_TRACE(p.path);
+    const cv::Mat img = load(p.path);
+    cv::Mat flipped;
+    cv::flip(img, flipped, 1);
+    const auto fa = learned.analyze(img, intrinsics_for(img));
+    const auto fb = learned.analyze(flipped, intrinsics_for(flipped));
+    ASSERT_EQ(fa.size(), 1u);
+    ASSERT_EQ(fb.size(), 1u);
+    const HeadPose& a = fa.front().pose;
+    const HeadPose& b = fb.front().pose;
+    const HeadPose& pnp = fa.front().fit_pose;
+    std::cout << fmt::format(
+        "{}: learned ({:.1f}, {:.1f}, {:.1f}), mirrored ({:.1f}, {:.1f}, {:.1f}); PnP ({:.1f}, {:.1f}, "
+        "{:.1f})\n",
+        p.path.substr(p.path.rfind('/') + 1), deg(a.yaw_rad), deg(a.pitch_rad), deg(a.roll_rad),
+        deg(b.yaw_rad), deg(b.pitch_rad), deg(b.roll_rad), deg(pnp.yaw_rad), deg(pnp.pitch_rad),
+        deg(pnp.roll_rad));
+    EXPECT_NEAR(deg(a.yaw_rad), -deg(b.yaw_rad), 3.5);
+    EXPECT_NEAR(deg(a.pitch_rad), deg(b.pitch_rad), 8.0);
+    EXPECT_NEAR(deg(a.roll_rad), -deg(b.roll_rad), 3.5);
+    EXPECT_NEAR(deg(a.yaw_rad), deg(pnp.yaw_rad), 8.0);
+    EXPECT_NEAR(deg(a.pitch_rad), deg(pnp.pitch_rad), 10.0);
+    // The PnP pose it corrects is the default pipeline's, unchanged.
+    const FaceResult d = one_face(img);
+    EXPECT_LT(rotation_gap_deg(d.pose.rotation, pnp.rotation), 1e-6);
+  }
+}
+
 TEST_F(Photos, PerFramePoseNoiseIsBounded) {
   // A still head, 12 camera frames: how much a single frame's angles scatter.
   for (const Portrait& p : kPortraits) {
