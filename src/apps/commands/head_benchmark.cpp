@@ -31,6 +31,21 @@ namespace eyecontact::apps {
 
 namespace {
 
+// Worker threads: the option, or one per core.
+int worker_count(int jobs) {
+  return jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// One analyzer per worker thread on the single-frame path: every search tile is looked at, as for
+// a still image (the daemon spreads the fine tiles over frames). Throws ModelError.
+std::vector<std::unique_ptr<vision::FaceAnalyzer>> single_frame_analyzers(vision::AnalyzerOptions ao,
+                                                                          int workers) {
+  ao.fine_tiles_per_frame = 0;
+  std::vector<std::unique_ptr<vision::FaceAnalyzer>> out;
+  for (int j = 0; j < workers; ++j) out.push_back(std::make_unique<vision::FaceAnalyzer>(ao));
+  return out;
+}
+
 double r2(double v) { return std::round(v * 100.0) / 100.0; }
 double r3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
@@ -61,15 +76,14 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
     std::cerr << me << ": cannot read the portraits without the media plugin: " << why << "\n";
     return kExitFailure;
   }
-  const int jobs = o.jobs > 0 ? o.jobs
-                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = worker_count(o.jobs);
   std::vector<std::unique_ptr<vision::FaceAnalyzer>> analyzers;
   std::unique_ptr<vision::FaceAnalyzer> portrait_analyzer;
   try {
     vision::AnalyzerOptions ao = vision::AnalyzerOptions::head(config.vision);
-    ao.fine_tiles_per_frame = 0;  // a single frame: every tile (the daemon spreads them over frames)
     ao.pose_model = o.pose_model;
-    for (int j = 0; j < jobs; ++j) analyzers.push_back(std::make_unique<vision::FaceAnalyzer>(ao));
+    analyzers = single_frame_analyzers(ao, jobs);
+    ao.fine_tiles_per_frame = 0;
     // Textures: BlazeFace + dlib on the portrait, whatever detector is benchmarked.
     vision::AnalyzerOptions po = ao;
     po.detector = FaceDetectorKind::kBlazeFace;
@@ -269,13 +283,10 @@ int run_pose_training(const PoseTrainCommandOptions& o) {
       std::cerr << me << ": cannot read the photos without the media plugin: " << why << "\n";
       return kExitFailure;
     }
-    const int jobs = o.jobs > 0 ? o.jobs
-                                : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     std::vector<std::unique_ptr<vision::FaceAnalyzer>> analyzers;
     try {
-      vision::AnalyzerOptions ao = vision::AnalyzerOptions::head(config.vision);
-      ao.fine_tiles_per_frame = 0;
-      for (int j = 0; j < jobs; ++j) analyzers.push_back(std::make_unique<vision::FaceAnalyzer>(ao));
+      analyzers = single_frame_analyzers(vision::AnalyzerOptions::head(config.vision),
+                                         worker_count(o.jobs));
     } catch (const vision::ModelError& e) {
       std::cerr << me << ": " << e.what() << "\n";
       return kExitModel;
