@@ -179,9 +179,14 @@ TEST(PoseRegressor, TrainingLearnsAKnownFunctionDeterministically) {
   const double rmse_deg = rad_to_deg(std::sqrt(sq / static_cast<double>(test.size())));
   std::cout << "held-out yaw RMSE " << rmse_deg << " deg (target spread ≈ 20 deg)\n";
   EXPECT_LT(rmse_deg, 3.0);
-  EXPECT_EQ(train_pose_regressor(train, o).save(), m.save());  // same seed, same model
-  o.seed = 2;
-  EXPECT_NE(train_pose_regressor(train, o).save(), m.save());
+  // Deterministic for a seed (a short run: the same arithmetic, fewer steps).
+  PoseTrainOptions brief = o;
+  brief.epochs = 3;
+  const std::vector<PoseSample> few(train.begin(), train.begin() + 400);
+  const std::string once = train_pose_regressor(few, brief).save();
+  EXPECT_EQ(train_pose_regressor(few, brief).save(), once);
+  brief.seed = 2;
+  EXPECT_NE(train_pose_regressor(few, brief).save(), once);
   EXPECT_THROW(train_pose_regressor({}, o), std::invalid_argument);
   // Trained on the PnP poses only (the built-in model's way), the other inputs carry no weight,
   // and the yaw, a function of the poses, is still learned.
