@@ -47,15 +47,18 @@ std::optional<FaceTexture> texture_from_photo(vision::FaceAnalyzer& analyzer, st
   return FaceTexture::from_portrait(std::move(name), bgr, faces.front().landmarks);
 }
 
+Eigen::Vector3d head_position_near_axis(Random& rng, double distance_m) {
+  const double az = deg_to_rad(-8.0 + 16.0 * rng.uniform());
+  const double el = deg_to_rad(-5.0 + 10.0 * rng.uniform());
+  return distance_m * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                      std::sin(el));
+}
+
 vision::HeadPose benchmark_pose(const HeadBenchmarkGrid& /*g*/, double yaw_deg, double pitch_deg,
                                 double roll_deg, double distance_m, std::uint64_t frame_seed) {
   Random rng(splitmix64(frame_seed ^ 0x504F5345ull));
-  const double az = deg_to_rad(-8.0 + 16.0 * rng.uniform());
-  const double el = deg_to_rad(-5.0 + 10.0 * rng.uniform());
-  const Eigen::Vector3d p = distance_m * Eigen::Vector3d(std::cos(el) * std::cos(az),
-                                                         std::cos(el) * std::sin(az),
-                                                         std::sin(el));
-  return vision::pose_from_camera_angles(p, deg_to_rad(yaw_deg), deg_to_rad(pitch_deg),
+  return vision::pose_from_camera_angles(head_position_near_axis(rng, distance_m),
+                                         deg_to_rad(yaw_deg), deg_to_rad(pitch_deg),
                                          deg_to_rad(roll_deg));
 }
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <mutex>
+#include <numeric>
 #include <optional>
 #include <thread>
 
@@ -53,30 +53,16 @@ std::vector<FaceTexture> textures_from_photo(vision::FaceAnalyzer& analyzer, con
   return out;
 }
 
-namespace {
-
-// Where the camera model puts a head-frame point of a head at this pose.
-cv::Point2d image_of(const vision::HeadPose& pose, const Eigen::Vector3d& head_m,
-                     const vision::CameraIntrinsics& k) {
-  const Eigen::Vector3d p = pose.position_m + pose.rotation * head_m;  // camera body
-  return {k.cx_px - k.fx_px * p.y() / p.x(), k.cy_px - k.fy_px * p.z() / p.x()};
-}
-
-}  // namespace
-
-std::vector<vision::PoseSample> render_pose_samples(
+std::vector<PoseSample> render_pose_samples(
     const std::vector<FaceTexture>& textures, const std::vector<vision::FaceAnalyzer*>& analyzers,
     const vision::CameraIntrinsics& k, const PoseTrainingOptions& o, PoseTrainingStats* stats) {
   if (textures.empty() || analyzers.empty()) return {};
   const auto n = static_cast<std::size_t>(std::max(0, o.frames));
-  std::vector<std::optional<vision::PoseSample>> out(n);
+  std::vector<std::optional<PoseSample>> out(n);
   std::atomic<std::size_t> next{0};
   std::atomic<int> missed{0}, elsewhere{0};
-  // The nose tip, in the head frame: a face found on the head has it inside its box (grown by
-  // half).
-  Eigen::Vector3d nose = Eigen::Vector3d::Zero();
-  for (const vision::ModelPoint& p : vision::dlib68_model_points())
-    if (p.index == 30) nose = p.head_m;
+  // A face found on the head has the nose tip (landmark 30) inside its box, grown by half.
+  const int nose = FaceMesh::landmark_vertex(30);
   const auto work = [&](vision::FaceAnalyzer* analyzer) {
     HeadRenderer renderer(o.width_px, o.height_px, k);
     cv::Mat frame;
@@ -88,15 +74,12 @@ std::vector<vision::PoseSample> render_pose_samples(
       const double dist = o.min_distance_m + (o.max_distance_m - o.min_distance_m) * rng.uniform();
       const std::size_t tex = rng.index(textures.size());
       const std::uint64_t frame_seed = splitmix64(o.seed ^ (0xA5A5ull + i * 7919ull));
-      const double az = deg_to_rad(-8.0 + 16.0 * rng.uniform());
-      const double el = deg_to_rad(-5.0 + 10.0 * rng.uniform());
-      const Eigen::Vector3d p = dist * Eigen::Vector3d(std::cos(el) * std::cos(az),
-                                                       std::cos(el) * std::sin(az), std::sin(el));
-      const vision::HeadPose truth = vision::pose_from_camera_angles(p, yaw, pitch, roll);
+      const vision::HeadPose truth =
+          vision::pose_from_camera_angles(head_position_near_axis(rng, dist), yaw, pitch, roll);
       renderer.render(textures[tex], truth.rotation, truth.position_m,
                       RenderLook::random(frame_seed), frame);
       const std::vector<vision::FaceResult> faces = analyzer->analyze(frame, k);
-      const cv::Point2d tip = image_of(truth, nose, k);
+      const cv::Point2d tip = renderer.project(nose, truth.rotation, truth.position_m);
       const vision::FaceResult* on_head = nullptr;
       for (const vision::FaceResult& f : faces) {
         const cv::Rect2f& b = f.detection.box;
@@ -115,7 +98,7 @@ std::vector<vision::PoseSample> render_pose_samples(
           on_head->detection, on_head->landmarks, on_head->fit_pose, on_head->keypoint_pose);
       if (!f) continue;
       const vision::SightAngles a = vision::sight_angles_of(truth);
-      vision::PoseSample s;
+      PoseSample s;
       s.x = f->x;
       s.y = Eigen::Vector3d(a.yaw_rad, a.pitch_rad, angle_diff(a.roll_rad, f->eye_roll_rad));
       out[i] = s;
@@ -125,7 +108,7 @@ std::vector<vision::PoseSample> render_pose_samples(
   for (std::size_t w = 1; w < analyzers.size(); ++w) threads.emplace_back(work, analyzers[w]);
   work(analyzers.front());
   for (auto& t : threads) t.join();
-  std::vector<vision::PoseSample> samples;
+  std::vector<PoseSample> samples;
   for (auto& s : out)
     if (s) samples.push_back(*s);
   if (stats) {
@@ -135,6 +118,116 @@ std::vector<vision::PoseSample> render_pose_samples(
     stats->elsewhere = elsewhere;
   }
   return samples;
+}
+
+// ---- training --------------------------------------------------------------------------------
+
+vision::PoseRegressor train_pose_regressor(const std::vector<PoseSample>& samples,
+                                   const PoseTrainOptions& options, PoseTrainReport* report) {
+  if (samples.empty()) throw std::invalid_argument("train_pose_regressor: no samples");
+  // The samples and their mirror images.
+  const Eigen::Index n = static_cast<Eigen::Index>(2 * samples.size());
+  Eigen::MatrixXd x(vision::kPoseFeatures, n), y(3, n);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(2 * i);
+    x.col(k) = samples[i].x;
+    y.col(k) = samples[i].y;
+    x.col(k + 1) = vision::mirror_features(samples[i].x);
+    y.col(k + 1) = Eigen::Vector3d(-samples[i].y.x(), samples[i].y.y(), -samples[i].y.z());
+  }
+  vision::PoseRegressor r;
+  r.input_mean = x.rowwise().mean();
+  r.input_scale = ((x.colwise() - r.input_mean).array().square().rowwise().mean().sqrt() + 1e-6).matrix();
+  r.output_scale = (y.array().square().rowwise().mean().sqrt() + 1e-6).matrix();
+  const Eigen::MatrixXd xs = (x.colwise() - r.input_mean).array().colwise() / r.input_scale.array();
+  const Eigen::MatrixXd ys = y.array().colwise() / r.output_scale.array();
+
+  Random rng(options.seed);
+  std::vector<int> sizes{vision::kPoseFeatures};
+  for (int h : options.hidden) sizes.push_back(h);
+  sizes.push_back(3);
+  for (std::size_t l = 0; l + 1 < sizes.size(); ++l) {
+    vision::PoseRegressor::Layer layer;
+    const double limit = std::sqrt(6.0 / (sizes[l] + sizes[l + 1]));
+    layer.w.resize(sizes[l + 1], sizes[l]);
+    for (Eigen::Index i = 0; i < layer.w.size(); ++i) layer.w.data()[i] = limit * (2.0 * rng.uniform() - 1.0);
+    layer.b = Eigen::VectorXd::Zero(sizes[l + 1]);
+    r.layers.push_back(std::move(layer));
+  }
+  const std::size_t nl = r.layers.size();
+  // Features the network may not use: their first-layer weights are zero and stay so.
+  const Eigen::Index first_used = options.use_points ? 0 : vision::kPoseFeatureFitPose;  // not the points, not the box
+  r.layers.front().w.leftCols(first_used).setZero();
+  // Adam.
+  std::vector<Eigen::MatrixXd> mw(nl), vw(nl);
+  std::vector<Eigen::VectorXd> mb(nl), vb(nl);
+  for (std::size_t l = 0; l < nl; ++l) {
+    mw[l] = vw[l] = Eigen::MatrixXd::Zero(r.layers[l].w.rows(), r.layers[l].w.cols());
+    mb[l] = vb[l] = Eigen::VectorXd::Zero(r.layers[l].b.size());
+  }
+  constexpr double kBeta1 = 0.9, kBeta2 = 0.999, kEps = 1e-8;
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<Eigen::MatrixXd> act(nl + 1);
+  long step = 0;
+  const long steps_total =
+      static_cast<long>(options.epochs) * ((n + options.batch - 1) / options.batch);
+  for (int epoch = 0; epoch < options.epochs; ++epoch) {
+    for (Eigen::Index i = n - 1; i > 0; --i)
+      std::swap(order[static_cast<std::size_t>(i)],
+                order[static_cast<std::size_t>(rng.bits() % static_cast<std::uint64_t>(i + 1))]);
+    for (Eigen::Index start = 0; start < n; start += options.batch) {
+      const Eigen::Index b = std::min<Eigen::Index>(options.batch, n - start);
+      act[0].resize(vision::kPoseFeatures, b);
+      Eigen::MatrixXd target(3, b);
+      for (Eigen::Index j = 0; j < b; ++j) {
+        const Eigen::Index c = order[static_cast<std::size_t>(start + j)];
+        for (Eigen::Index i = 0; i < vision::kPoseFeatures; ++i) {
+          const double sd = i < vision::kPoseFeatureBox            ? options.point_noise
+                            : i < vision::kPoseFeatureFitPose      ? 0.0
+                            : i < vision::kPoseFeatureKeypointPose ? options.angle_noise
+                                                                   : options.keypoint_angle_noise;
+          act[0](i, j) = sd > 0.0 ? xs(i, c) + sd * rng.normal() / r.input_scale(i) : xs(i, c);
+        }
+        target.col(j) = ys.col(c);
+      }
+      for (std::size_t l = 0; l < nl; ++l) {
+        act[l + 1] = (r.layers[l].w * act[l]).colwise() + r.layers[l].b;
+        if (l + 1 < nl) act[l + 1] = act[l + 1].array().tanh();
+      }
+      Eigen::MatrixXd delta = (act[nl] - target) * (2.0 / static_cast<double>(b));
+      // Cosine decay of the learning rate to a tenth.
+      const double progress = static_cast<double>(step) / static_cast<double>(std::max(1L, steps_total));
+      const double lr = options.learning_rate * (0.1 + 0.9 * 0.5 * (1.0 + std::cos(kPi * progress)));
+      ++step;
+      const double c1 = 1.0 - std::pow(kBeta1, static_cast<double>(step));
+      const double c2 = 1.0 - std::pow(kBeta2, static_cast<double>(step));
+      for (std::size_t l = nl; l-- > 0;) {
+        const Eigen::MatrixXd gw = delta * act[l].transpose() + options.weight_decay * r.layers[l].w;
+        const Eigen::VectorXd gb = delta.rowwise().sum();
+        if (l > 0)
+          delta = (r.layers[l].w.transpose() * delta).cwiseProduct(
+              (1.0 - act[l].array().square()).matrix());
+        mw[l] = kBeta1 * mw[l] + (1.0 - kBeta1) * gw;
+        vw[l] = kBeta2 * vw[l] + (1.0 - kBeta2) * gw.cwiseProduct(gw);
+        mb[l] = kBeta1 * mb[l] + (1.0 - kBeta1) * gb;
+        vb[l] = kBeta2 * vb[l] + (1.0 - kBeta2) * gb.cwiseProduct(gb);
+        r.layers[l].w.array() -= lr * (mw[l].array() / c1) / ((vw[l].array() / c2).sqrt() + kEps);
+        r.layers[l].b.array() -= lr * (mb[l].array() / c1) / ((vb[l].array() / c2).sqrt() + kEps);
+      }
+      r.layers.front().w.leftCols(first_used).setZero();
+    }
+  }
+  if (report) {
+    double sq = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double e = r.raw(x.col(j)).x() - y(0, j);
+      sq += e * e;
+    }
+    report->train_rmse_deg = rad_to_deg(std::sqrt(sq / static_cast<double>(n)));
+    report->samples = static_cast<int>(samples.size());
+  }
+  return r;
 }
 
 }  // namespace eyecontact::sim

@@ -127,12 +127,31 @@ void update_angles(HeadPose& pose) {
   pose.yaw_rad = rel.x();
   pose.pitch_rad = rel.y();
   pose.roll_rad = rel.z();
-  // The line of sight from the head to the camera, as a frame (x along it, z as up as it gets).
-  const Eigen::Vector3d d = -pose.position_m;
-  const Eigen::Matrix3d sight = rot_z(direction_yaw_rad(d)) * rot_y(-direction_pitch_rad(d));
-  const Eigen::Vector3d s = ypr_of(sight.transpose() * pose.rotation);
+  const Eigen::Vector3d s = ypr_of(sight_frame(pose.position_m).transpose() * pose.rotation);
   pose.sight_yaw_rad = s.x();
   pose.sight_pitch_rad = s.y();
+}
+
+Eigen::Matrix3d sight_frame(const Eigen::Vector3d& position_m) {
+  const Eigen::Vector3d d = -position_m;
+  return rot_z(direction_yaw_rad(d)) * rot_y(-direction_pitch_rad(d));
+}
+
+SightAngles sight_angles_of(const HeadPose& pose) {
+  const Eigen::Vector3d s = ypr_of(sight_frame(pose.position_m).transpose() * pose.rotation);
+  return SightAngles{s.x(), s.y(), s.z()};
+}
+
+HeadPose pose_from_sight_angles(const Eigen::Vector3d& position_m, const SightAngles& a,
+                                PoseQuality quality) {
+  HeadPose p;
+  p.rotation = sight_frame(position_m) *
+               Pose3::from_ypr(Eigen::Vector3d::Zero(), a.yaw_rad, a.pitch_rad, a.roll_rad)
+                   .transform.linear();
+  p.position_m = position_m;
+  p.quality = quality;
+  update_angles(p);
+  return p;
 }
 
 HeadPose pose_from_camera_angles(const Eigen::Vector3d& position_m, double yaw_rad,

@@ -20,6 +20,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "eyecontact/sim/head_renderer.hpp"
+#include "eyecontact/sim/random.hpp"
 #include "eyecontact/vision/face_analyzer.hpp"
 
 namespace eyecontact::sim {
@@ -82,6 +83,10 @@ HeadEstimator hdtm_estimator(vision::FaceAnalyzer& analyzer);
 // (std::nullopt otherwise).
 std::optional<FaceTexture> texture_from_photo(vision::FaceAnalyzer& analyzer, std::string name,
                                               const cv::Mat& bgr);
+
+// A head position at `distance_m` on a ray up to 8° left or right and 5° up or down of the
+// optical axis (camera body frame), drawn from `rng` (two draws).
+Eigen::Vector3d head_position_near_axis(Random& rng, double distance_m);
 
 // The pose a grid point is rendered at: the head at `distance_m` on a ray a little off the
 // optical axis (seeded), with camera-relative yaw, pitch and roll.

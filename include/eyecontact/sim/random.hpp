@@ -36,6 +36,8 @@ class Random {
   }
   double normal(double mean, double sd) { return mean + sd * normal(); }
   bool bernoulli(double p) { return uniform() < p; }
+  // The engine's next 64 bits as they are.
+  std::uint64_t bits() { return engine_(); }
   // Uniform integer in [0, n), n ≥ 1.
   std::size_t index(std::size_t n) {
     const auto i = static_cast<std::size_t>(uniform() * static_cast<double>(n));

@@ -40,6 +40,18 @@ HeadPose profile_pose(const FaceBox& box, const CameraIntrinsics& k, double yaw_
 // Fills the angle fields of a pose from its rotation and position (camera body frame).
 void update_angles(HeadPose& pose);
 
+// The line of sight from a head at `position_m` (camera body frame) to the camera, as a frame: x
+// along it, z as up as it gets. HeadPose::sight_* are the head's angles in it.
+Eigen::Matrix3d sight_frame(const Eigen::Vector3d& position_m);
+// A head's yaw, pitch and roll relative to its line of sight (the roll about it included), and
+// the pose they give at `position_m` (the inverse).
+struct SightAngles {
+  double yaw_rad = 0.0, pitch_rad = 0.0, roll_rad = 0.0;
+};
+SightAngles sight_angles_of(const HeadPose& pose);
+HeadPose pose_from_sight_angles(const Eigen::Vector3d& position_m, const SightAngles& a,
+                                PoseQuality quality);
+
 // Yaw, pitch, roll of a rotation in the Pose3 convention R = Rz(yaw)·Ry(−pitch)·Rx(roll).
 Eigen::Vector3d ypr_of(const Eigen::Matrix3d& r);
 // The rotation and position of a head given camera-relative yaw/pitch/roll and a position in the

@@ -9,7 +9,7 @@
 // of sight better than either pose alone.
 //
 // The network is a multilayer perceptron (tanh hidden layers, linear output) trained on rendered
-// heads of known pose (sim::render_pose_samples; `eyecontact head --train-pose`), textured from
+// heads of known pose (sim/pose_training.hpp; `eyecontact head --train-pose`), textured from
 // photos other than the benchmark's portraits. Its outputs are mirror-equivariant by
 // construction: the answer is the mean of the network on the face and, mirrored back, on its
 // mirror image. Every rendered head has the mean face's shape, so what it learned is how PnP on
@@ -18,22 +18,27 @@
 // Pure functions and a const model: one regressor may serve several threads.
 
 #include <array>
-#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "eyecontact/vision/head_pose.hpp"
 #include "eyecontact/vision/types.hpp"
 
 namespace eyecontact::vision {
 
 // What the regressor sees of one face: 68 landmarks and 6 keypoints (x, y each), the detector's
-// box (centre x, y, side), the PnP poses of the fit and of the keypoints (sight yaw, pitch, and
-// roll less the eye line's tilt), each point relative to the landmarks' centroid in units of their RMS spread and turned so that
-// the eye line is level (image y up).
+// box (centre x, y, side), each point relative to the landmarks' centroid in units of their RMS
+// spread and turned so that the eye line is level (image y up); and the PnP poses of the fit and
+// of the keypoints (sight yaw, pitch, and roll less the eye line's tilt).
 inline constexpr int kPoseFeatures = 2 * 68 + 2 * static_cast<int>(kBlazeKeypoints) + 3 + 6;
+// Where each part starts: the landmarks, the keypoints, the box, the fit's pose, the keypoints'.
+inline constexpr int kPoseFeatureKeypoints = 2 * 68;
+inline constexpr int kPoseFeatureBox = kPoseFeatureKeypoints + 2 * static_cast<int>(kBlazeKeypoints);
+inline constexpr int kPoseFeatureFitPose = kPoseFeatureBox + 3;
+inline constexpr int kPoseFeatureKeypointPose = kPoseFeatureFitPose + 3;
 using PoseFeatureVector = Eigen::Matrix<double, kPoseFeatures, 1>;
 
 struct PoseFeatures {
@@ -49,16 +54,6 @@ std::optional<PoseFeatures> pose_features(const FaceBox& face,
 // The features of the mirror image of the same face.
 PoseFeatureVector mirror_features(const PoseFeatureVector& x);
 
-// Sight-relative angles (HeadPose::sight_*, and the roll about the line of sight). What the
-// network predicts: yaw, pitch, and the roll less the eye line's tilt.
-struct SightAngles {
-  double yaw_rad = 0.0, pitch_rad = 0.0, roll_rad = 0.0;
-};
-SightAngles sight_angles_of(const HeadPose& pose);
-// The head's rotation for sight-relative angles at `position_m` (the inverse of the above).
-HeadPose pose_from_sight_angles(const Eigen::Vector3d& position_m, const SightAngles& a,
-                                PoseQuality quality);
-
 class PoseRegressor {
  public:
   // The model text (as save() writes it). Throws std::runtime_error naming what is wrong.
@@ -67,7 +62,7 @@ class PoseRegressor {
   // The model built into the program (src/vision/pose_model.inc).
   static const PoseRegressor& builtin();
 
-  // Sight-relative yaw, pitch, roll of the face (mirror-equivariant).
+  // Sight-relative yaw, pitch, roll of the face (head_pose.hpp; mirror-equivariant).
   SightAngles predict(const PoseFeatures& f) const;
   std::string save() const;  // the model as text
 
@@ -84,34 +79,5 @@ class PoseRegressor {
 
   Eigen::Vector3d raw(const PoseFeatureVector& x) const;  // the network, without the mirror
 };
-
-// Training: samples of features and the true sight-relative angles (yaw, pitch, roll less the
-// eye roll). Each sample is also used mirrored. Deterministic for a seed.
-struct PoseSample {
-  PoseFeatureVector x;
-  Eigen::Vector3d y;
-};
-struct PoseTrainOptions {
-  std::vector<int> hidden{64, 64};
-  int epochs = 400;
-  int batch = 128;
-  double learning_rate = 2e-3;
-  double weight_decay = 1e-5;
-  // Input noise (a fresh draw per sample and epoch): the points' coordinates in spread units and
-  // the PnP angles in radians. It keeps the network smooth: a dlib fit moves by 1–2 % of the
-  // face between frames, and a network trained on exact inputs turns that into degrees.
-  double point_noise = 0.04, angle_noise = 0.03, keypoint_angle_noise = 0.06;
-  // Which features the network may use: only the two PnP poses (the others' weights stay zero;
-  // the built-in model), or all of them (the landmarks and the box too: a little better on
-  // rendered heads, much less steady on real photos; docs/vision.md).
-  bool use_points = false;
-  std::uint64_t seed = 1;
-};
-struct PoseTrainReport {
-  double train_rmse_deg = 0.0;  // over the (mirrored and not) training samples, yaw
-  int samples = 0;
-};
-PoseRegressor train_pose_regressor(const std::vector<PoseSample>& samples,
-                                   const PoseTrainOptions& options, PoseTrainReport* report = nullptr);
 
 }  // namespace eyecontact::vision

@@ -235,7 +235,7 @@ namespace {
 // targets as raw little-endian doubles.
 constexpr const char* kSamplesMagic = "eyecontact-pose-samples 1";
 
-bool read_samples(const std::string& path, std::vector<vision::PoseSample>& out) {
+bool read_samples(const std::string& path, std::vector<sim::PoseSample>& out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
   std::string magic;
@@ -250,7 +250,7 @@ bool read_samples(const std::string& path, std::vector<vision::PoseSample>& out)
   return static_cast<bool>(in);
 }
 
-void write_samples(const std::string& path, const std::vector<vision::PoseSample>& samples) {
+void write_samples(const std::string& path, const std::vector<sim::PoseSample>& samples) {
   std::ofstream out(path, std::ios::binary);
   out << kSamplesMagic << "\n" << samples.size() << "\n";
   for (const auto& s : samples) {
@@ -270,7 +270,7 @@ int run_pose_training(const PoseTrainCommandOptions& o) {
   config.vision.detector = FaceDetectorKind::kBlazeFace;
   config.vision.landmarks = LandmarkKind::kDlib68;
   cv::setNumThreads(1);
-  std::vector<vision::PoseSample> samples;
+  std::vector<sim::PoseSample> samples;
   std::string textures_line;
   sim::PoseTrainingStats stats;
   const auto t0 = std::chrono::steady_clock::now();
@@ -321,15 +321,15 @@ int run_pose_training(const PoseTrainCommandOptions& o) {
                              me, stats.frames, stats.samples, stats.missed, stats.elsewhere);
     if (!o.samples.empty()) write_samples(o.samples, samples);
   }
-  vision::PoseTrainOptions po;
+  sim::PoseTrainOptions po;
   po.epochs = o.epochs;
   po.hidden = o.hidden;
   po.use_points = o.all_features;
   po.seed = o.seed;
-  vision::PoseTrainReport report;
+  sim::PoseTrainReport report;
   vision::PoseRegressor model;
   try {
-    model = vision::train_pose_regressor(samples, po, &report);
+    model = sim::train_pose_regressor(samples, po, &report);
   } catch (const std::invalid_argument& e) {
     std::cerr << me << ": " << e.what() << "\n";
     return kExitFailure;

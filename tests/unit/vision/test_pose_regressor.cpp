@@ -13,6 +13,7 @@
 #include "eyecontact/core/geometry.hpp"
 #include "eyecontact/vision/head_pose.hpp"
 #include "eyecontact/vision/landmarks.hpp"
+#include "eyecontact/sim/pose_training.hpp"
 #include "eyecontact/vision/pose_regressor.hpp"
 
 namespace eyecontact::vision {
@@ -154,7 +155,7 @@ TEST(PoseRegressor, TrainingLearnsAKnownFunctionDeterministically) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> g(0.0, 1.0);
   const auto make = [&](int n) {
-    std::vector<PoseSample> s(static_cast<std::size_t>(n));
+    std::vector<sim::PoseSample> s(static_cast<std::size_t>(n));
     for (auto& x : s) {
       for (int i = 0; i < kPoseFeatures; ++i) x.x(i) = g(rng);
       const int base = kPoseFeatures - 6;
@@ -163,16 +164,16 @@ TEST(PoseRegressor, TrainingLearnsAKnownFunctionDeterministically) {
     }
     return s;
   };
-  const std::vector<PoseSample> train = make(3000), test = make(300);
-  PoseTrainOptions o;
+  const std::vector<sim::PoseSample> train = make(3000), test = make(300);
+  sim::PoseTrainOptions o;
   o.hidden = {16, 16};
   o.epochs = 60;
   o.use_points = true;
-  PoseTrainReport report;
-  const PoseRegressor m = train_pose_regressor(train, o, &report);
+  sim::PoseTrainReport report;
+  const PoseRegressor m = sim::train_pose_regressor(train, o, &report);
   EXPECT_EQ(report.samples, 3000);
   double sq = 0.0;
-  for (const PoseSample& s : test) {
+  for (const sim::PoseSample& s : test) {
     const Eigen::Vector3d e = m.raw(s.x) - s.y;
     sq += e.x() * e.x();
   }
@@ -180,22 +181,22 @@ TEST(PoseRegressor, TrainingLearnsAKnownFunctionDeterministically) {
   std::cout << "held-out yaw RMSE " << rmse_deg << " deg (target spread ≈ 20 deg)\n";
   EXPECT_LT(rmse_deg, 3.0);
   // Deterministic for a seed (a short run: the same arithmetic, fewer steps).
-  PoseTrainOptions brief = o;
+  sim::PoseTrainOptions brief = o;
   brief.epochs = 3;
-  const std::vector<PoseSample> few(train.begin(), train.begin() + 400);
-  const std::string once = train_pose_regressor(few, brief).save();
-  EXPECT_EQ(train_pose_regressor(few, brief).save(), once);
+  const std::vector<sim::PoseSample> few(train.begin(), train.begin() + 400);
+  const std::string once = sim::train_pose_regressor(few, brief).save();
+  EXPECT_EQ(sim::train_pose_regressor(few, brief).save(), once);
   brief.seed = 2;
-  EXPECT_NE(train_pose_regressor(few, brief).save(), once);
-  EXPECT_THROW(train_pose_regressor({}, o), std::invalid_argument);
+  EXPECT_NE(sim::train_pose_regressor(few, brief).save(), once);
+  EXPECT_THROW(sim::train_pose_regressor({}, o), std::invalid_argument);
   // Trained on the PnP poses only (the built-in model's way), the other inputs carry no weight,
   // and the yaw, a function of the poses, is still learned.
   o.use_points = false;
-  const PoseRegressor poses = train_pose_regressor(train, o);
+  const PoseRegressor poses = sim::train_pose_regressor(train, o);
   EXPECT_EQ(poses.layers.front().w.leftCols(kPoseFeatures - 6).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_GT(poses.layers.front().w.rightCols(6).cwiseAbs().maxCoeff(), 0.01);
   sq = 0.0;
-  for (const PoseSample& s : test) sq += std::pow(poses.raw(s.x).x() - s.y.x(), 2);
+  for (const sim::PoseSample& s : test) sq += std::pow(poses.raw(s.x).x() - s.y.x(), 2);
   EXPECT_LT(rad_to_deg(std::sqrt(sq / static_cast<double>(test.size()))), 3.0);
 }
 
