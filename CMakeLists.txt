@@ -131,8 +131,10 @@ install(SCRIPT cmake/InstallConfig.cmake)
 install(FILES systemd/eyecontactd.service DESTINATION lib/systemd/system)
 install(FILES systemd/eyecontact.sysusers.conf DESTINATION lib/sysusers.d RENAME eyecontact.conf)
 install(FILES systemd/60-eyecontact.rules DESTINATION lib/udev/rules.d)
-# vision.models.blazeface is relative; the unit sets EYECONTACT_MODEL_DIR to this folder's parent.
-install(FILES models/blazeface/face_detection_front_128x128_barracuda.onnx models/blazeface/LICENSE
+# vision.models.blazeface(_back) are relative; the unit sets EYECONTACT_MODEL_DIR to this folder's
+# parent.
+install(FILES models/blazeface/face_detection_front_128x128_barracuda.onnx
+              models/blazeface/face_detection_back_256x256_barracuda.onnx models/blazeface/LICENSE
         DESTINATION ${CMAKE_INSTALL_DATADIR}/eyecontact/models/blazeface OPTIONAL)
 
 include(cmake/Packaging.cmake)

@@ -117,6 +117,9 @@ vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; d
   landmarks: dlib68       # dlib68 (fine; model trained on non-commercial data) | keypoints
                           # (BlazeFace's 6 keypoints only: Apache-2.0, coarse pose)
   profile_fallback: true  # look for a profile (coarse yaw ±70°) around a face that was lost
+  far_face_search: true   # with BlazeFace: when the whole frame shows no face, the back model
+                          # (made for smaller faces) looks for one, which the front model must
+                          # find again up close (faces of 15-40 px: 2-3.5 m from a 60° camera)
   mirror_landmarks: true  # dlib68: average the fit with the mirrored face's (mirror-symmetric
                           # landmarks, 0-40 % less per-frame pose noise) for one more fit
                           # (≈3.5 ms a frame here)
@@ -126,6 +129,7 @@ vision:                   # head pose (HDTM) and frontal faces (FDM), issue 5; d
   models:                 # relative paths: this file's folder, cwd, $EYECONTACT_MODEL_DIR,
                           # <prefix>/share/eyecontact (installed), then the source tree
     blazeface: models/blazeface/face_detection_front_128x128_barracuda.onnx  # tools/fetch-models
+    blazeface_back: models/blazeface/face_detection_back_256x256_barracuda.onnx  # far_face_search
     dlib68: /usr/share/dlib/shape_predictor_68_face_landmarks.dat            # libdlib-data
     haar: /usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml   # opencv-data
     lbp: /usr/share/opencv4/lbpcascades/lbpcascade_frontalface_improved.xml

@@ -425,6 +425,8 @@ void describe(V& v, Config& c) {
              "dlib68 (fine, non-commercial model) or keypoints (BlazeFace only, coarse)");
     v.boolean("profile_fallback", vc.profile_fallback,
               "profile cascade around a lost face (coarse wide yaw)");
+    v.boolean("far_face_search", vc.far_face_search,
+              "BlazeFace: the back model looks for small faces the front model missed");
     v.boolean("mirror_landmarks", vc.mirror_landmarks,
               "dlib68: average the fit with the mirrored face's (less pose noise, +1 fit)");
     v.choice("pose", vc.pose, kPoseSolvers,
@@ -432,6 +434,8 @@ void describe(V& v, Config& c) {
              "built-in correction trained on rendered heads)");
     v.section("models", "model files (tools/fetch-models, tools/install-deps)", [&] {
       v.text("blazeface", vc.models.blazeface, "BlazeFace front 128x128 ONNX", check_not_empty);
+      v.text("blazeface_back", vc.models.blazeface_back, "BlazeFace back 256x256 ONNX",
+             check_not_empty);
       v.text("dlib68", vc.models.dlib68, "dlib 68-point shape predictor", check_not_empty);
       v.text("haar", vc.models.haar, "Haar frontal-face cascade", check_not_empty);
       v.text("lbp", vc.models.lbp, "LBP frontal-face cascade", check_not_empty);

@@ -30,9 +30,7 @@ const std::vector<std::pair<std::string, std::string>>& packaged_portraits() {
 HeadEstimator hdtm_estimator(vision::FaceAnalyzer& analyzer) {
   return [&analyzer](const cv::Mat& img,
                      const vision::CameraIntrinsics& k) -> std::optional<vision::HeadPose> {
-    std::vector<vision::FaceResult> faces = analyzer.analyze(img, k);
-    if (faces.empty()) faces = analyzer.find_profiles(img, k, cv::Rect(0, 0, img.cols, img.rows));
-    for (const vision::FaceResult& f : faces)
+    for (const vision::FaceResult& f : analyzer.analyze_still(img, k))
       if (f.pose.quality != vision::PoseQuality::kNone) return f.pose;
     return std::nullopt;
   };

@@ -14,6 +14,7 @@ AnalyzerOptions AnalyzerOptions::head(const VisionConfig& v) {
   o.detector = v.detector;
   o.landmarks = v.landmarks;
   o.profile_fallback = v.profile_fallback;
+  o.far_face_search = v.far_face_search;
   o.mirror_average = v.mirror_landmarks;
   o.pose = v.pose;
   o.models = v.models;
@@ -68,6 +69,10 @@ constexpr float kInnerCentroidX = 0.497f, kInnerCentroidY = 0.517f, kSidePerBrow
 constexpr float kRefitOffCentre = 0.08f;
 constexpr float kFineTileScore = 0.8f;
 constexpr float kConfirmScale = 3.5f;
+// The far-face search (far_faces): the back model's threshold, the front model's second look.
+constexpr float kFarScore = 0.5f;
+constexpr float kFarConfirmScale = 5.0f;
+constexpr float kFarConfirmScore = 0.7f;
 // How much further round the keypoints must put a head than the 68-point fit (wide yaw).
 const double kWideYawMargin = deg_to_rad(15.0);
 // How far beyond the FDM's yaw limit the keypoints' pose may put a face the fit calls frontal.
@@ -109,7 +114,10 @@ void largest_first(std::vector<FaceResult>& faces) {
 std::vector<std::string> models_of(const AnalyzerOptions& o) {
   std::vector<std::string> keys;
   switch (o.detector) {
-    case FaceDetectorKind::kBlazeFace: keys.emplace_back("blazeface"); break;
+    case FaceDetectorKind::kBlazeFace:
+      keys.emplace_back("blazeface");
+      if (o.far_face_search) keys.emplace_back("blazeface_back");
+      break;
     case FaceDetectorKind::kHaar: keys.emplace_back("haar"); break;
     case FaceDetectorKind::kLbp: keys.emplace_back("lbp"); break;
   }
@@ -131,6 +139,15 @@ FaceAnalyzer::FaceAnalyzer(const AnalyzerOptions& options) : options_(options) {
       b.min_face_px = static_cast<float>(options.min_face_px) * 0.5f;
       detector_ = std::make_unique<BlazeFaceDetector>(b);
       models_.emplace_back("blazeface");
+      if (options.far_face_search) {
+        BlazeFaceOptions f = b;
+        f.key = "vision.models.blazeface_back";
+        f.model_path = resolve(options.models.blazeface_back, f.key);
+        f.input_side = 256;
+        f.score_threshold = kFarScore;
+        far_ = std::make_unique<BlazeFaceDetector>(f);
+        models_.emplace_back("blazeface_back");
+      }
       break;
     }
     case FaceDetectorKind::kHaar:
@@ -261,6 +278,45 @@ FaceResult FaceAnalyzer::analyze_face(const cv::Mat& gray, const FaceBox& face,
   return r;
 }
 
+std::vector<FaceBox> FaceAnalyzer::far_faces(const cv::Mat& image) {
+  // The back model on the whole frame finds faces down to ~15 px (a head 3.5 m from the lab
+  // camera), with a score of 0.5-0.9; the same scores come on small non-faces (the face-free
+  // images: up to 0.86 on 20-25 px boxes). Each is looked at again by the front model in a
+  // square kFarConfirmScale × its size about it, where a 15-40 px face fills a fifth to a third
+  // of the model's input, and in the mirror image of that square: a face is a face both ways,
+  // while what only looks like one seldom is (on the face-free images one view alone let two
+  // 21-23 px boxes through at 0.79; both views: none above 0.65). The front model's face in the
+  // square (kFarConfirmScore in both views, overlapping) stands in its place, so that boxes and
+  // keypoints keep the front model's convention.
+  const cv::Rect whole(0, 0, image.cols, image.rows);
+  std::vector<FaceBox> out;
+  for (const FaceBox& f : far_->detect(image, whole)) {
+    const float side = kFarConfirmScale * std::max(f.box.width, f.box.height);
+    const cv::Rect around =
+        cv::Rect(cv::Rect2f(f.box.x + 0.5f * f.box.width - 0.5f * side,
+                            f.box.y + 0.5f * f.box.height - 0.5f * side, side, side)) &
+        whole;
+    const FaceBox* best = nullptr;
+    const std::vector<FaceBox> again = detector_->detect(image, around);
+    for (const FaceBox& g : again)
+      if (g.score >= kFarConfirmScore && iou(g.box, f.box) > 0.3f &&
+          (best == nullptr || g.score > best->score))
+        best = &g;
+    if (best == nullptr) continue;
+    cv::flip(image(around), mirrored_, 1);
+    const cv::Rect2f mirrored_box(static_cast<float>(around.width) - (f.box.x - static_cast<float>(around.x)) - f.box.width,
+                                  f.box.y - static_cast<float>(around.y), f.box.width, f.box.height);
+    bool both = false;
+    for (const FaceBox& g : detector_->detect(mirrored_, cv::Rect(0, 0, mirrored_.cols, mirrored_.rows)))
+      both = both || (g.score >= kFarConfirmScore && iou(g.box, mirrored_box) > 0.3f);
+    if (!both) continue;
+    bool dup = false;
+    for (const FaceBox& o : out) dup = dup || iou(o.box, best->box) > 0.3f;
+    if (!dup) out.push_back(*best);
+  }
+  return out;
+}
+
 bool FaceAnalyzer::confirmed_small(const cv::Mat& image, const FaceBox& face) {
   // A face below vision.min_face_px in a fine tile (a person 2.5–3.5 m from the lab camera: 25–40
   // px) is looked at again in a square of kConfirmScale × its size about it, where it fills about
@@ -277,10 +333,17 @@ bool FaceAnalyzer::confirmed_small(const cv::Mat& image, const FaceBox& face) {
   return false;
 }
 
-std::vector<FaceBox> FaceAnalyzer::search(const cv::Mat& image) {
+std::vector<FaceBox> FaceAnalyzer::search(const cv::Mat& image, bool every_fine_tile) {
   const cv::Rect whole(0, 0, image.cols, image.rows);
   std::vector<FaceBox> boxes = detector_->detect(image, whole);
   if (!boxes.empty() || !detector_->wants_tiles()) return boxes;
+  // Then the back model (far_faces): on a video frame that is the search (a frame without a face
+  // costs ≈14 ms instead of the tiles' ≈33); a still image also gets the tiles below, which find
+  // a few more of the smallest faces (docs/vision.md, "Rendered benchmark").
+  if (far_) {
+    boxes = far_faces(image);
+    if (!boxes.empty() || !every_fine_tile) return boxes;
+  }
   // Small faces vanish in a 128×128 letterbox of the whole frame: overlapping square tiles of
   // 60% of the short side (3×2 on 640×480), at least a quarter overlap; still nothing, tiles of
   // 30% (144 px on 640×480: 6×4), where a face of 35–50 px (2–3 m from the lab camera) fills
@@ -304,7 +367,7 @@ std::vector<FaceBox> FaceAnalyzer::search(const cv::Mat& image) {
       for (int x : starts(image.cols)) tiles.emplace_back(cv::Rect(x, y, side, side) & whole);
     // Video: the fine tiles in turn, fine_tiles_per_frame a frame.
     std::size_t first = 0, count = tiles.size();
-    if (fine && options_.fine_tiles_per_frame > 0 &&
+    if (fine && !every_fine_tile && options_.fine_tiles_per_frame > 0 &&
         static_cast<std::size_t>(options_.fine_tiles_per_frame) < tiles.size()) {
       first = fine_cursor_ % tiles.size();
       count = static_cast<std::size_t>(options_.fine_tiles_per_frame);
@@ -333,12 +396,26 @@ std::vector<FaceBox> FaceAnalyzer::search(const cv::Mat& image) {
 std::vector<FaceResult> FaceAnalyzer::analyze(const cv::Mat& image, const CameraIntrinsics& k,
                                               std::optional<cv::Rect> region) {
   if (image.empty()) return {};
+  return analyze_boxes(image, k, region ? detector_->detect(image, *region)
+                              : search(image, options_.fine_tiles_per_frame == 0));
+}
+
+std::vector<FaceResult> FaceAnalyzer::analyze_still(const cv::Mat& image,
+                                                    const CameraIntrinsics& k) {
+  if (image.empty()) return {};
+  std::vector<FaceResult> faces = analyze_boxes(image, k, search(image, true));
+  if (faces.empty()) faces = find_profiles(image, k, cv::Rect(0, 0, image.cols, image.rows));
+  return faces;
+}
+
+std::vector<FaceResult> FaceAnalyzer::analyze_boxes(const cv::Mat& image,
+                                                    const CameraIntrinsics& k,
+                                                    const std::vector<FaceBox>& boxes) {
   if (image.channels() == 1) {
     gray_ = image;
   } else {
     cv::cvtColor(image, gray_, cv::COLOR_BGR2GRAY);
   }
-  const std::vector<FaceBox> boxes = region ? detector_->detect(image, *region) : search(image);
   std::vector<FaceResult> faces;
   faces.reserve(boxes.size());
   for (const FaceBox& b : boxes) faces.push_back(analyze_face(gray_, b, k));

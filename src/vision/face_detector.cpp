@@ -86,7 +86,10 @@ cv::Rect clip_region(const cv::Rect& region, const cv::Mat& image) {
 // ---------------------------------------------------------------------------------------------
 // BlazeFace
 
-constexpr int kInput = 128;
+// The two BlazeFace models MediaPipe published (the short-range "front" model, 128×128, and the
+// "back" model, 256×256, for smaller faces farther away) share the anchor layout in input units
+// divided by the input side.
+constexpr int kInputSides[] = {128, 256};
 constexpr int kAnchors = 896;
 constexpr int kRegressors = 16;
 
@@ -94,20 +97,21 @@ struct Anchor {
   float x, y;  // centre, input pixels
 };
 
-// MediaPipe SsdAnchorsCalculator for the short-range model: strides 8, 16, 16, 16 with two
-// anchors per layer and cell; layers of equal stride share a grid (16×16×2 + 8×8×6 = 896).
-std::vector<Anchor> make_anchors() {
+// MediaPipe SsdAnchorsCalculator: strides side/16 and side/8 (8 and 16 for the front model),
+// two anchors per cell on the finer grid and six on the coarser (16×16×2 + 8×8×6 = 896).
+std::vector<Anchor> make_anchors(int input_side) {
   std::vector<Anchor> anchors;
   anchors.reserve(kAnchors);
   const struct {
     int grid, per_cell;
   } layers[] = {{16, 2}, {8, 6}};
+  const float side = static_cast<float>(input_side);
   for (const auto& l : layers)
     for (int y = 0; y < l.grid; ++y)
       for (int x = 0; x < l.grid; ++x)
         for (int k = 0; k < l.per_cell; ++k)
-          anchors.push_back({(static_cast<float>(x) + 0.5f) * kInput / static_cast<float>(l.grid),
-                             (static_cast<float>(y) + 0.5f) * kInput / static_cast<float>(l.grid)});
+          anchors.push_back({(static_cast<float>(x) + 0.5f) * side / static_cast<float>(l.grid),
+                             (static_cast<float>(y) + 0.5f) * side / static_cast<float>(l.grid)});
   return anchors;
 }
 
@@ -155,7 +159,8 @@ struct BlazeFaceDetector::Impl {
   BlazeFaceOptions options;
   cv::dnn::Net net;
   std::vector<cv::String> outputs;
-  std::vector<Anchor> anchors = make_anchors();
+  int input_side = 0;
+  std::vector<Anchor> anchors;
   cv::Mat square, resized, rgb, input;
   std::vector<cv::Mat> result;
 };
@@ -163,22 +168,43 @@ struct BlazeFaceDetector::Impl {
 BlazeFaceDetector::BlazeFaceDetector(const BlazeFaceOptions& options)
     : impl_(std::make_unique<Impl>()) {
   impl_->options = options;
-  const std::string path = resolve_model_path(options.model_path, "vision.models.blazeface");
+  const std::string path = resolve_model_path(options.model_path, options.key);
   try {
     impl_->net = cv::dnn::readNetFromONNX(path);
   } catch (const cv::Exception& e) {
-    throw ModelError(fmt::format("vision.models.blazeface: cannot load '{}': {}", path, e.what()));
+    throw ModelError(fmt::format("{}: cannot load '{}': {}", options.key, path, e.what()));
   }
   if (impl_->net.empty())
-    throw ModelError(fmt::format("vision.models.blazeface: '{}' is not a usable ONNX model", path));
+    throw ModelError(fmt::format("{}: '{}' is not a usable ONNX model", options.key, path));
   impl_->net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
   impl_->net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
   impl_->outputs = impl_->net.getUnconnectedOutLayersNames();
   if (impl_->outputs.size() != 4)
     throw ModelError(fmt::format(
-        "vision.models.blazeface: '{}' has {} outputs, expected 4 (the 128×128 front model)", path,
+        "{}: '{}' has {} outputs, expected 4 (a BlazeFace model)", options.key, path,
         impl_->outputs.size()));
+  // The input side: the network must run on it and give MediaPipe's 896 anchors.
+  const int side = options.input_side;
+  int anchors = 0;
+  if (std::find(std::begin(kInputSides), std::end(kInputSides), side) != std::end(kInputSides)) {
+    const int shape[4] = {1, side, side, 3};
+    cv::Mat probe(4, shape, CV_32F, cv::Scalar(0));
+    try {
+      impl_->net.setInput(probe);
+      impl_->net.forward(impl_->result, impl_->outputs);
+      for (const cv::Mat& o : impl_->result)
+        if (o.dims >= 3 && o.size[2] == 1) anchors += o.size[1];
+    } catch (const cv::Exception&) {
+      anchors = 0;
+    }
+  }
+  if (anchors != kAnchors)
+    throw ModelError(fmt::format("{}: '{}' is not a BlazeFace model with a {}×{} input and {} anchors",
+                                 options.key, path, side, side, kAnchors));
+  impl_->input_side = side;
+  impl_->anchors = make_anchors(impl_->input_side);
 }
+
 
 BlazeFaceDetector::~BlazeFaceDetector() = default;
 
@@ -196,10 +222,11 @@ std::vector<FaceBox> BlazeFaceDetector::detect(const cv::Mat& image, const cv::R
   } else {
     roi.copyTo(m.square(cv::Rect(0, 0, region.width, region.height)));
   }
-  cv::resize(m.square, m.resized, cv::Size(kInput, kInput), 0, 0, cv::INTER_AREA);
+  const int input = m.input_side;
+  cv::resize(m.square, m.resized, cv::Size(input, input), 0, 0, cv::INTER_AREA);
   cv::cvtColor(m.resized, m.rgb, cv::COLOR_BGR2RGB);
   m.rgb.convertTo(m.input, CV_32F, 1.0 / 127.5, -1.0);
-  const int shape[4] = {1, kInput, kInput, 3};  // NHWC, as the Barracuda export expects
+  const int shape[4] = {1, input, input, 3};  // NHWC, as the Barracuda export expects
   m.net.setInput(cv::Mat(4, shape, CV_32F, m.input.data));
   m.net.forward(m.result, m.outputs);
 
@@ -213,7 +240,7 @@ std::vector<FaceBox> BlazeFaceDetector::detect(const cv::Mat& image, const cv::R
   }
   if (!scores[0] || !scores[1] || !regs[0] || !regs[1]) return {};
 
-  const float to_image = static_cast<float>(side) / kInput;
+  const float to_image = static_cast<float>(side) / static_cast<float>(input);
   const float threshold_logit =
       std::log(m.options.score_threshold / (1.0f - m.options.score_threshold));
   std::vector<FaceBox> cands;

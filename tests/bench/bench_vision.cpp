@@ -5,8 +5,14 @@
 //   Tracking   — the steady state: BlazeFace on a region around the last face
 //   TrackingOneFit — the same without mirror-averaged landmarks (vision.mirror_landmarks: false)
 //   Searching  — the first frame / after a loss: the whole frame
-//   SearchingEmpty — no face anywhere: whole frame plus the 6 tiles, then the profile cascade is
-//                    not run (nothing was tracked)
+//   SearchingEmpty — no face anywhere: the whole frame, then the far-face search (BlazeFace's back
+//                    model on the whole frame; vision.far_face_search), then nothing more (the
+//                    profile cascade only runs about a face that was tracked)
+//   SearchingEmptyTiles — the same with far_face_search: false: the whole frame, the 6 coarse
+//                    tiles and 6 of the 24 fine ones in turn
+//   SearchingFar — the face scaled to 28 px (about a person at 3 m): the front model misses it in
+//                    the whole frame, the far-face search finds it and the front model confirms
+//                    it in two close views
 //   LearnedPose — vision.pose: learned's own cost per face: the features and the network on the
 //                    face and on its mirror image (PoseRegressor::predict), given the landmarks
 //   FdmFace / FdmEmpty — the forehead camera's FDM (FrontalFaceDetector: no tracking, every frame
@@ -27,13 +33,14 @@ namespace {
 using namespace eyecontact;
 using namespace eyecontact::vision;
 
-cv::Mat camera_frame() {
+// grace_hopper.jpg (512×600, a face about 200 px wide) scaled by `scale` onto a grey frame.
+cv::Mat camera_frame(double scale = 0.5625) {
   cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(60, 60, 60));
   const cv::Mat p = cv::imread("/usr/share/matplotlib/mpl-data/sample_data/grace_hopper.jpg");
   if (p.empty()) return frame;
   cv::Mat small;
-  cv::resize(p, small, cv::Size(288, 338), 0, 0, cv::INTER_AREA);
-  small.copyTo(frame(cv::Rect(200, 80, 288, 338)));
+  cv::resize(p, small, cv::Size(), scale, scale, cv::INTER_AREA);
+  small.copyTo(frame(cv::Rect(344 - small.cols / 2, 249 - small.rows / 2, small.cols, small.rows)));
   return frame;
 }
 
@@ -103,6 +110,38 @@ void BM_HeadSearchingEmpty(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_HeadSearchingEmpty)->Unit(benchmark::kMillisecond);
+
+void BM_HeadSearchingEmptyTiles(benchmark::State& state) {
+  static HeadTracker t([] {
+    cv::setNumThreads(1);
+    HeadTrackerOptions o;
+    o.analyzer.far_face_search = false;
+    return o;
+  }());
+  const cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(60, 60, 60));
+  std::int64_t ns = 0;
+  for (auto _ : state) {
+    t.reset();
+    HeadFrame f = t.update(frame, Nanos{ns += 33'333'333}, kK);
+    benchmark::DoNotOptimize(f);
+  }
+}
+BENCHMARK(BM_HeadSearchingEmptyTiles)->Unit(benchmark::kMillisecond);
+
+void BM_HeadSearchingFar(benchmark::State& state) {
+  const cv::Mat frame = camera_frame(0.14);
+  HeadTracker& t = tracker();
+  std::int64_t ns = 0;
+  bool found = true;
+  for (auto _ : state) {
+    t.reset();
+    HeadFrame f = t.update(frame, Nanos{ns += 33'333'333}, kK);
+    found = found && !f.faces.empty();
+    benchmark::DoNotOptimize(f);
+  }
+  if (!found) state.SkipWithError("the small face was not found");
+}
+BENCHMARK(BM_HeadSearchingFar)->Unit(benchmark::kMillisecond);
 
 FrontalFaceDetector& fdm() {
   static FrontalFaceDetector f([] {

@@ -159,7 +159,7 @@ add_test(NAME eyecontact_head_benchmark_rendered
                  --json --config ${PROJECT_SOURCE_DIR}/tests/data/vision-defaults.yaml
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(eyecontact_head_benchmark_rendered PROPERTIES LABELS integration TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "{\"benchmark\":\"rendered\",\"detector\":\"blazeface\",\"pose\":\"pnp\",\"frames\":78,\"textures\":\\[\"grace_hopper\"\\],\"bins\":\\[{\"yaw_deg\":-90\\.0,\"n\":6,\"detected\":[0-9.]+,\"fine\":[0-9.]+,\"mae_yaw_deg\":[0-9.]+,\"mae_pitch_deg\":[0-9.]+,\"mae_roll_deg\":[0-9.]+,\"bias_yaw_deg\":[-0-9.]+,\"bias_pitch_deg\":[-0-9.]+,\"bias_roll_deg\":[-0-9.]+,\"correct_side\":[0-9.]+}.*{\"yaw_deg\":90\\.0,\"n\":6,[^]]*\\],\"summary\":{\"detected_within_45\":0\\.[89][0-9]*,")
+  PASS_REGULAR_EXPRESSION "{\"benchmark\":\"rendered\",\"detector\":\"blazeface\",\"pose\":\"pnp\",\"frames\":78,\"textures\":\\[\"grace_hopper\"\\],\"bins\":\\[{\"yaw_deg\":-90\\.0,\"n\":6,\"detected\":[0-9.]+,\"fine\":[0-9.]+,\"mae_yaw_deg\":[0-9.]+,\"mae_pitch_deg\":[0-9.]+,\"mae_roll_deg\":[0-9.]+,\"bias_yaw_deg\":[-0-9.]+,\"bias_pitch_deg\":[-0-9.]+,\"bias_roll_deg\":[-0-9.]+,\"correct_side\":[0-9.]+}.*{\"yaw_deg\":90\\.0,\"n\":6,[^]]*\\],\"summary\":{\"detected_within_45\":(0\\.9[0-9]*|1\\.0),")
 # `eyecontact head --train-pose` (issue 20): a tiny training run writes a model file that the
 # benchmark loads (--pose-model: the learned pose) and runs with.
 add_test(NAME eyecontact_head_train_pose

@@ -419,7 +419,8 @@ TEST(Daemon, RobotLoadsOnlyTheVisionModelsItsCamerasUse) {
   EXPECT_EQ(udp.start["vision_models"], nlohmann::json::array()) << udp.start.dump();
   EXPECT_EQ(udp.models_line, "vision models: none");
   // A person camera (a file that opens; the models load at start-up either way): the
-  // defaults' BlazeFace, dlib 68 and the profile cascade…
+  // defaults' two BlazeFace models (front, and back for the far-face search), dlib 68 and the
+  // profile cascade…
   const std::string video = dir.path() + "/person.avi";
   {
     cv::VideoWriter w(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30, cv::Size(320, 240));
@@ -428,9 +429,9 @@ TEST(Daemon, RobotLoadsOnlyTheVisionModelsItsCamerasUse) {
   }
   const RobotRun cam = run_robot(dir.path(), "cam", no_fdm, {"--camera", video});
   EXPECT_EQ(cam.start["vision_models"],
-            (nlohmann::json{"blazeface", "dlib68", "profile"}))
+            (nlohmann::json{"blazeface", "blazeface_back", "dlib68", "profile"}))
       << cam.start.dump();
-  EXPECT_EQ(cam.models_line, "vision models: blazeface, dlib68, profile");
+  EXPECT_EQ(cam.models_line, "vision models: blazeface, blazeface_back, dlib68, profile");
   // …and only the Haar cascade with keypoint landmarks and no profile fallback.
   const RobotRun haar = run_robot(
       dir.path(), "haar",

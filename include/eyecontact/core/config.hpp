@@ -136,6 +136,7 @@ struct VisionCameraConfig {
 };
 struct VisionModelsConfig {
   std::string blazeface = "models/blazeface/face_detection_front_128x128_barracuda.onnx";
+  std::string blazeface_back = "models/blazeface/face_detection_back_256x256_barracuda.onnx";
   std::string dlib68 = "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
   std::string haar = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml";
   std::string lbp = "/usr/share/opencv4/lbpcascades/lbpcascade_frontalface_improved.xml";
@@ -169,6 +170,10 @@ struct VisionConfig {
   LandmarkKind landmarks = LandmarkKind::kDlib68;
   bool profile_fallback = true;                  // profile cascade when the face is lost
   bool mirror_landmarks = true;                  // dlib68: average with the mirrored face's fit
+  // BlazeFace: when the front model finds no face in the whole frame, the back model (256×256,
+  // made for smaller faces) looks at it, and a face it finds stands when the front model finds it
+  // again in a view of five times its size (FaceAnalyzer::search).
+  bool far_face_search = true;
   // The head pose from the 68 landmarks and the keypoints: solvePnP on the mean face, or the
   // learned correction of it (built in, vision/pose_regressor.hpp; trained on rendered heads of
   // one shape, so opt-in until it is shown to hold on people: docs/vision.md).

@@ -24,6 +24,7 @@ struct AnalyzerOptions {
   FaceDetectorKind detector = VisionConfig{}.detector;
   LandmarkKind landmarks = VisionConfig{}.landmarks;
   bool profile_fallback = VisionConfig{}.profile_fallback;
+  bool far_face_search = VisionConfig{}.far_face_search;  // BlazeFace's back model (search)
   VisionModelsConfig models;
   float score_threshold = static_cast<float>(VisionConfig{}.score_threshold);
   int min_face_px = VisionConfig{}.min_face_px;
@@ -64,6 +65,10 @@ class FaceAnalyzer {
   // tiles when the whole image shows no face), largest first. `image`: 8-bit BGR or gray.
   std::vector<FaceResult> analyze(const cv::Mat& image, const CameraIntrinsics& k,
                                   std::optional<cv::Rect> region = std::nullopt);
+  // A still image (a photo, one frame on its own: the single-frame benchmark): every search tile
+  // whatever fine_tiles_per_frame says, and, when no face is found, the profile cascade over the
+  // whole image (find_profiles). Largest first.
+  std::vector<FaceResult> analyze_still(const cv::Mat& image, const CameraIntrinsics& k);
   // Profile-cascade hits in `region` (both sides), with a coarse pose. Empty when the fallback
   // is off.
   std::vector<FaceResult> find_profiles(const cv::Mat& image, const CameraIntrinsics& k,
@@ -78,19 +83,25 @@ class FaceAnalyzer {
 
  private:
   FaceResult analyze_face(const cv::Mat& gray, const FaceBox& face, const CameraIntrinsics& k);
-  std::vector<FaceBox> search(const cv::Mat& image);
+  std::vector<FaceResult> analyze_boxes(const cv::Mat& image, const CameraIntrinsics& k,
+                                        const std::vector<FaceBox>& boxes);
+  std::vector<FaceBox> search(const cv::Mat& image, bool every_fine_tile);
+  // The back model's faces in the whole frame, each confirmed by the front model up close.
+  std::vector<FaceBox> far_faces(const cv::Mat& image);
   // Whether a small face from a fine tile is found again in a closer view about it.
   bool confirmed_small(const cv::Mat& image, const FaceBox& face);
   std::size_t fine_cursor_ = 0;  // the next fine tile (fine_tiles_per_frame)
 
   AnalyzerOptions options_;
   std::unique_ptr<FaceDetector> detector_;
+  std::unique_ptr<BlazeFaceDetector> far_;
   std::unique_ptr<Dlib68Landmarker> landmarker_;
   std::unique_ptr<CascadeFaceDetector> profile_;
   std::optional<PoseRegressor> own_regressor_;   // from options.pose_model
   const PoseRegressor* regressor_ = nullptr;      // vision.pose: learned
   std::vector<std::string> models_;
   cv::Mat gray_;
+  cv::Mat mirrored_;  // far_faces: the mirrored view
 };
 
 }  // namespace eyecontact::vision

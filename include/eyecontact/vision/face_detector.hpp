@@ -49,7 +49,13 @@ class FaceDetector {
 };
 
 struct BlazeFaceOptions {
-  std::string model_path;        // face_detection_front_128x128_barracuda.onnx
+  // face_detection_front_128x128_barracuda.onnx (short range) or
+  // face_detection_back_256x256_barracuda.onnx (smaller faces, farther away), whose input side
+  // (128 or 256) `input_side` says; the constructor checks that the model runs on it. `key`: the
+  // config key named in errors.
+  std::string model_path;
+  std::string key = "vision.models.blazeface";
+  int input_side = 128;
   float score_threshold = 0.75f; // MediaPipe's default
   float nms_iou = 0.3f;
   float min_face_px = 20.0f;

@@ -184,7 +184,7 @@ int run_head(const HeadOptions& o) {
         continue;
       }
       const CameraIntrinsics k = camera_intrinsics(config.vision.camera, img.cols, img.rows);
-      print_frame(o, in, -1, img, tracker->analyzer().analyze(img, k), nullptr);
+      print_frame(o, in, -1, img, tracker->analyzer().analyze_still(img, k), nullptr);
       continue;
     }
     if (in.find('%') == std::string::npos && !std::filesystem::exists(in)) {
