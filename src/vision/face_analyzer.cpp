@@ -73,6 +73,15 @@ constexpr float kConfirmScale = 3.5f;
 constexpr float kFarScore = 0.5f;
 constexpr float kFarConfirmScale = 5.0f;
 constexpr float kFarConfirmScore = 0.7f;
+// A face the front model cannot confirm (turned beyond ~50°, where it stops finding faces) stands
+// when it is at least vision.min_face_px and the back model scores it this high.
+constexpr float kFarAloneScore = 0.72f;
+
+bool duplicate(const std::vector<FaceBox>& faces, const cv::Rect2f& box) {
+  for (const FaceBox& f : faces)
+    if (iou(f.box, box) > 0.3f) return true;
+  return false;
+}
 // How much further round the keypoints must put a head than the 68-point fit (wide yaw).
 const double kWideYawMargin = deg_to_rad(15.0);
 // How far beyond the FDM's yaw limit the keypoints' pose may put a face the fit calls frontal.
@@ -287,7 +296,8 @@ std::vector<FaceBox> FaceAnalyzer::far_faces(const cv::Mat& image) {
   // while what only looks like one seldom is (on the face-free images one view alone let two
   // 21-23 px boxes through at 0.79; both views: none above 0.65). The front model's face in the
   // square (kFarConfirmScore in both views, overlapping) stands in its place, so that boxes and
-  // keypoints keep the front model's convention.
+  // keypoints keep the front model's convention. One the front model does not find there (a head
+  // turned beyond its range) stands alone when it is large and scored high (kFarAloneScore).
   const cv::Rect whole(0, 0, image.cols, image.rows);
   std::vector<FaceBox> out;
   for (const FaceBox& f : far_->detect(image, whole)) {
@@ -296,23 +306,30 @@ std::vector<FaceBox> FaceAnalyzer::far_faces(const cv::Mat& image) {
         cv::Rect(cv::Rect2f(f.box.x + 0.5f * f.box.width - 0.5f * side,
                             f.box.y + 0.5f * f.box.height - 0.5f * side, side, side)) &
         whole;
+    if (around.width < 8 || around.height < 8) continue;
     const FaceBox* best = nullptr;
     const std::vector<FaceBox> again = detector_->detect(image, around);
     for (const FaceBox& g : again)
       if (g.score >= kFarConfirmScore && iou(g.box, f.box) > 0.3f &&
           (best == nullptr || g.score > best->score))
         best = &g;
-    if (best == nullptr) continue;
+    if (best == nullptr) {
+      if (f.score >= kFarAloneScore &&
+          std::min(f.box.width, f.box.height) >= static_cast<float>(options_.min_face_px) &&
+          !duplicate(out, f.box))
+        out.push_back(f);
+      continue;
+    }
     cv::flip(image(around), mirrored_, 1);
-    const cv::Rect2f mirrored_box(static_cast<float>(around.width) - (f.box.x - static_cast<float>(around.x)) - f.box.width,
-                                  f.box.y - static_cast<float>(around.y), f.box.width, f.box.height);
+    const float left = f.box.x - static_cast<float>(around.x);
+    const cv::Rect2f mirrored_box(static_cast<float>(around.width) - left - f.box.width,
+                                  f.box.y - static_cast<float>(around.y), f.box.width,
+                                  f.box.height);
     bool both = false;
-    for (const FaceBox& g : detector_->detect(mirrored_, cv::Rect(0, 0, mirrored_.cols, mirrored_.rows)))
+    for (const FaceBox& g :
+         detector_->detect(mirrored_, cv::Rect(0, 0, mirrored_.cols, mirrored_.rows)))
       both = both || (g.score >= kFarConfirmScore && iou(g.box, mirrored_box) > 0.3f);
-    if (!both) continue;
-    bool dup = false;
-    for (const FaceBox& o : out) dup = dup || iou(o.box, best->box) > 0.3f;
-    if (!dup) out.push_back(*best);
+    if (both && !duplicate(out, best->box)) out.push_back(*best);
   }
   return out;
 }

@@ -199,8 +199,9 @@ BlazeFaceDetector::BlazeFaceDetector(const BlazeFaceOptions& options)
     }
   }
   if (anchors != kAnchors)
-    throw ModelError(fmt::format("{}: '{}' is not a BlazeFace model with a {}×{} input and {} anchors",
-                                 options.key, path, side, side, kAnchors));
+    throw ModelError(
+        fmt::format("{}: '{}' is not a BlazeFace model with a {}×{} input and {} anchors",
+                    options.key, path, side, side, kAnchors));
   impl_->input_side = side;
   impl_->anchors = make_anchors(impl_->input_side);
 }

@@ -82,6 +82,60 @@ TEST(ModelPaths, TheSearchOrder) {
   }
 }
 
+// The two BlazeFace models share their outputs' layout but not their input side; each is
+// checked against the side it is declared with, and a mix-up is a model error naming the key.
+TEST(ModelPaths, EachBlazeFaceModelRunsOnlyOnItsOwnInputSide) {
+  const VisionModelsConfig m;
+  BlazeFaceOptions front;
+  front.model_path = m.blazeface;
+  EXPECT_NO_THROW(BlazeFaceDetector{front});
+  BlazeFaceOptions back;
+  back.model_path = m.blazeface_back;
+  back.key = "vision.models.blazeface_back";
+  back.input_side = 256;
+  EXPECT_NO_THROW(BlazeFaceDetector{back});
+  for (BlazeFaceOptions wrong : {front, back}) {
+    wrong.input_side = wrong.input_side == 128 ? 256 : 128;
+    try {
+      BlazeFaceDetector d(wrong);
+      ADD_FAILURE() << wrong.model_path << " ran at " << wrong.input_side;
+    } catch (const ModelError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(wrong.key + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find(std::to_string(wrong.input_side) + "×"), std::string::npos) << what;
+    }
+  }
+  // An ONNX file that is no BlazeFace model at all.
+  test_support::TempDir dir;
+  const fs::path junk = fs::path(dir.path()) / "junk.onnx";
+  std::ofstream(junk) << "not a network";
+  front.model_path = junk.string();
+  EXPECT_THROW(BlazeFaceDetector{front}, ModelError);
+}
+
+// The far-face search loads the back model, and only with BlazeFace.
+TEST(ModelPaths, TheBackModelIsLoadedForTheFarFaceSearchOnly) {
+  AnalyzerOptions o;
+  EXPECT_EQ(models_of(o), (std::vector<std::string>{"blazeface", "blazeface_back", "dlib68",
+                                                    "profile"}));
+  EXPECT_EQ(FaceAnalyzer(o).models(), models_of(o));
+  o.far_face_search = false;
+  EXPECT_EQ(models_of(o), (std::vector<std::string>{"blazeface", "dlib68", "profile"}));
+  EXPECT_EQ(FaceAnalyzer(o).models(), models_of(o));
+  o.far_face_search = true;
+  o.detector = FaceDetectorKind::kHaar;
+  EXPECT_EQ(models_of(o), (std::vector<std::string>{"haar", "dlib68", "profile"}));
+  // A missing back model is an error at start-up, named by its key.
+  o.detector = FaceDetectorKind::kBlazeFace;
+  o.models.blazeface_back = "models/blazeface/no-such-model.onnx";
+  try {
+    FaceAnalyzer a(o);
+    ADD_FAILURE() << "loaded without its back model";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("vision.models.blazeface_back: ", 0), 0u) << e.what();
+  }
+}
+
 TEST(ModelPaths, TheLandmarkModelIsLoadedOncePerProcess) {
   const std::string path = VisionModelsConfig{}.dlib68;
   const std::shared_ptr<const void> held = preload_dlib68(path);

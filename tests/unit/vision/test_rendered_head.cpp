@@ -65,10 +65,9 @@ TEST_F(RenderedHead, AFrontalHeadsLandmarksLandOnTheirVertices) {
   EXPECT_NEAR(rad_to_deg(f.pose.roll_rad), 0.0, 2.0);
 }
 
-// A head 3 m from the lab camera is 25–30 px wide, below vision.min_face_px (40): BlazeFace's fine
-// tiles find it at a score of 0.8–0.85, as they find a few small non-faces (the face-free images'
-// test, test_vision_recall.cpp); such a face stands only when a second look in a square 3.5× its
-// size about it finds it again. Before that check, no face at 3 m was taken.
+// A head 3 m from the lab camera is 25–30 px wide, below vision.min_face_px (40) and too small
+// for the front model in the whole frame: the far-face search (BlazeFace's back model, confirmed
+// by the front model up close) or the fine tiles find it.
 TEST_F(RenderedHead, AHeadThreeMetresAwayIsFound) {
   const CameraIntrinsics k = CameraIntrinsics::from_hfov(640, 480, deg_to_rad(60.0));
   sim::HeadRenderer r(640, 480, k);
@@ -90,9 +89,9 @@ TEST_F(RenderedHead, AHeadThreeMetresAwayIsFound) {
   EXPECT_GE(found, 4) << "of 5 heads at 3 m";
 }
 
-// Video spreads the fine tiles over frames (AnalyzerOptions::fine_tiles_per_frame: 6 of the 24 a
-// frame, so a frame without a face costs about a camera period, not three): the tracker finds the
-// head at 3 m within 4 frames, then keeps it in its region.
+// In video the search is the whole frame and the far-face search (no tiles: a frame without a
+// face costs about half a camera period): the tracker finds the head at 3 m within 4 frames, then
+// keeps it in its region.
 TEST_F(RenderedHead, TheTrackerFindsAHeadThreeMetresAwayWithinFourFrames) {
   const CameraIntrinsics k = CameraIntrinsics::from_hfov(640, 480, deg_to_rad(60.0));
   sim::HeadRenderer r(640, 480, k);
@@ -109,6 +108,60 @@ TEST_F(RenderedHead, TheTrackerFindsAHeadThreeMetresAwayWithinFourFrames) {
   ASSERT_GE(first, 0) << "not found in 16 frames";
   EXPECT_LT(first, 4);
   EXPECT_EQ(visible, 16 - first) << "lost after frame " << first;
+}
+
+// The far-face search against the tiles alone, on the single-frame path (every tile): heads at 3 m
+// (25–30 px) within ±40° of yaw, and heads at 1 m turned 60–90°, where the front model stops
+// finding faces in the whole frame and the back model still scores them 0.7–0.9 (the tiles, which
+// magnify, find most of this portrait's too). A frame counts when a face is found
+// on the head (the projected nose tip within a box width of the box's centre: a profile's nose
+// tip is at the box's edge).
+TEST_F(RenderedHead, TheFarFaceSearchFindsSmallHeadsTheTilesMissAndTurnedOnes) {
+  const CameraIntrinsics k = CameraIntrinsics::from_hfov(640, 480, deg_to_rad(60.0));
+  sim::HeadRenderer r(640, 480, k);
+  AnalyzerOptions tiles_only;
+  tiles_only.far_face_search = false;
+  FaceAnalyzer without(tiles_only);
+  struct Case {
+    double distance_m, yaw_deg, pitch_deg;
+  };
+  std::vector<Case> far, turned;
+  for (const double yaw : {-40.0, -20.0, 0.0, 20.0, 40.0})
+    for (const double pitch : {-15.0, 0.0, 15.0}) far.push_back({3.0, yaw, pitch});
+  for (const double yaw : {-90.0, -75.0, -60.0, 60.0, 75.0, 90.0})
+    for (const double pitch : {-10.0, 10.0}) turned.push_back({1.0, yaw, pitch});
+  const auto count = [&](FaceAnalyzer& a, const std::vector<Case>& cases) {
+    int found = 0, seed = 0;
+    cv::Mat img;
+    for (const Case& c : cases) {
+      const HeadPose truth = pose_from_camera_angles(
+          Eigen::Vector3d(c.distance_m, 0.05 * c.distance_m, 0.0), deg_to_rad(c.yaw_deg),
+          deg_to_rad(c.pitch_deg), 0.0);
+      r.render(*texture_, truth.rotation, truth.position_m, sim::RenderLook::random(++seed), img);
+      const cv::Point2d nose =
+          r.project(sim::FaceMesh::landmark_vertex(30), truth.rotation, truth.position_m);
+      for (const FaceResult& f : a.analyze(img, k)) {
+        const cv::Rect2f& b = f.detection.box;
+        const cv::Point2d centre(b.x + 0.5 * b.width, b.y + 0.5 * b.height);
+        if (cv::norm(centre - nose) < b.width) {
+          ++found;
+          break;
+        }
+      }
+    }
+    return found;
+  };
+  const int far_with = count(*analyzer_, far), far_without = count(without, far);
+  const int turned_with = count(*analyzer_, turned), turned_without = count(without, turned);
+  std::cout << fmt::format("heads at 3 m found: {}/{} with the far-face search, {} with tiles "
+                           "alone; turned 60-90° at 1 m: {}/{}, {}\n",
+                           far_with, far.size(), far_without, turned_with, turned.size(),
+                           turned_without);
+  // Measured: 15/15 against 12/15 at 3 m, 12/12 against 11/12 turned.
+  EXPECT_GE(far_with, 14);
+  EXPECT_GE(far_with, far_without + 2);
+  EXPECT_GE(turned_with, 11);
+  EXPECT_GE(turned_with, turned_without);
 }
 
 // A mirrored head (the mirror pose, the mirrored texture) gives the mirrored pose: yaw and roll
