@@ -355,8 +355,8 @@ std::vector<FaceBox> FaceAnalyzer::search(const cv::Mat& image, bool every_fine_
   std::vector<FaceBox> boxes = detector_->detect(image, whole);
   if (!boxes.empty() || !detector_->wants_tiles()) return boxes;
   // Then the back model (far_faces): on a video frame that is the search (a frame without a face
-  // costs ≈14 ms instead of the tiles' ≈33); a still image also gets the tiles below, which find
-  // a few more of the smallest faces (docs/vision.md, "Rendered benchmark").
+  // costs ≈16 ms instead of the tiles' ≈34); a still image also gets the tiles below, which find
+  // a few more of the smallest faces (docs/vision.md, "The far-face search").
   if (far_) {
     boxes = far_faces(image);
     if (!boxes.empty() || !every_fine_tile) return boxes;

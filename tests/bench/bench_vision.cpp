@@ -87,27 +87,27 @@ void BM_HeadTrackingOneFit(benchmark::State& state) {
 }
 BENCHMARK(BM_HeadTrackingOneFit)->Unit(benchmark::kMillisecond);
 
-void BM_HeadSearching(benchmark::State& state) {
-  const cv::Mat frame = camera_frame();
-  HeadTracker& t = tracker();
+// A search from scratch on every frame (the tracker reset first); `found`: whether the frame's
+// face was seen every time (false when a frame without one is searched).
+bool search_every_frame(benchmark::State& state, HeadTracker& t, const cv::Mat& frame) {
   std::int64_t ns = 0;
+  bool found = true;
   for (auto _ : state) {
     t.reset();
     HeadFrame f = t.update(frame, Nanos{ns += 33'333'333}, kK);
+    found = found && !f.faces.empty();
     benchmark::DoNotOptimize(f);
   }
+  return found;
+}
+
+void BM_HeadSearching(benchmark::State& state) {
+  search_every_frame(state, tracker(), camera_frame());
 }
 BENCHMARK(BM_HeadSearching)->Unit(benchmark::kMillisecond);
 
 void BM_HeadSearchingEmpty(benchmark::State& state) {
-  const cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(60, 60, 60));
-  HeadTracker& t = tracker();
-  std::int64_t ns = 0;
-  for (auto _ : state) {
-    t.reset();
-    HeadFrame f = t.update(frame, Nanos{ns += 33'333'333}, kK);
-    benchmark::DoNotOptimize(f);
-  }
+  search_every_frame(state, tracker(), cv::Mat(480, 640, CV_8UC3, cv::Scalar(60, 60, 60)));
 }
 BENCHMARK(BM_HeadSearchingEmpty)->Unit(benchmark::kMillisecond);
 
@@ -118,28 +118,13 @@ void BM_HeadSearchingEmptyTiles(benchmark::State& state) {
     o.analyzer.far_face_search = false;
     return o;
   }());
-  const cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(60, 60, 60));
-  std::int64_t ns = 0;
-  for (auto _ : state) {
-    t.reset();
-    HeadFrame f = t.update(frame, Nanos{ns += 33'333'333}, kK);
-    benchmark::DoNotOptimize(f);
-  }
+  search_every_frame(state, t, cv::Mat(480, 640, CV_8UC3, cv::Scalar(60, 60, 60)));
 }
 BENCHMARK(BM_HeadSearchingEmptyTiles)->Unit(benchmark::kMillisecond);
 
 void BM_HeadSearchingFar(benchmark::State& state) {
-  const cv::Mat frame = camera_frame(0.14);
-  HeadTracker& t = tracker();
-  std::int64_t ns = 0;
-  bool found = true;
-  for (auto _ : state) {
-    t.reset();
-    HeadFrame f = t.update(frame, Nanos{ns += 33'333'333}, kK);
-    found = found && !f.faces.empty();
-    benchmark::DoNotOptimize(f);
-  }
-  if (!found) state.SkipWithError("the small face was not found");
+  if (!search_every_frame(state, tracker(), camera_frame(0.14)))
+    state.SkipWithError("the small face was not found");
 }
 BENCHMARK(BM_HeadSearchingFar)->Unit(benchmark::kMillisecond);
 

@@ -42,7 +42,9 @@ struct AnalyzerOptions {
   std::string pose_model;
   // How many of the fine search tiles (FaceAnalyzer::search) one call looks at: 0 all of them (a
   // still image, the single-frame benchmark); video takes the next ones in turn each frame, so
-  // that a frame without a face costs about a camera period (kVideoFineTilesPerFrame).
+  // that a frame without a face costs about a camera period (kVideoFineTilesPerFrame). With the
+  // far-face search on, video looks at no tiles (it is the search) and a still image at all of
+  // them after it.
   int fine_tiles_per_frame = 0;
   static constexpr int kVideoFineTilesPerFrame = 6;
 
@@ -61,8 +63,9 @@ class FaceAnalyzer {
   explicit FaceAnalyzer(const AnalyzerOptions& options);  // loads the models; throws ModelError
   ~FaceAnalyzer();
 
-  // Every face in `region` (default: the whole image; BlazeFace then also searches overlapping
-  // tiles when the whole image shows no face), largest first. `image`: 8-bit BGR or gray.
+  // Every face in `region` (default: the whole image; when BlazeFace finds no face there, the
+  // far-face search and/or overlapping tiles follow, as fine_tiles_per_frame and
+  // far_face_search say), largest first. `image`: 8-bit BGR or gray.
   std::vector<FaceResult> analyze(const cv::Mat& image, const CameraIntrinsics& k,
                                   std::optional<cv::Rect> region = std::nullopt);
   // A still image (a photo, one frame on its own: the single-frame benchmark): every search tile

@@ -36,8 +36,9 @@ int worker_count(int jobs) {
   return jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-// One analyzer per worker thread on the single-frame path: every search tile is looked at, as for
-// a still image (the daemon spreads the fine tiles over frames). Throws ModelError.
+// One analyzer per worker thread on the single-frame path: the search of a still image, every
+// tile after the far-face search (in video the far-face search is the search, or with it off the
+// fine tiles are spread over frames). Throws ModelError.
 std::vector<std::unique_ptr<vision::FaceAnalyzer>> single_frame_analyzers(vision::AnalyzerOptions ao,
                                                                           int workers) {
   ao.fine_tiles_per_frame = 0;
