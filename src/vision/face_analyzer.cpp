@@ -77,6 +77,14 @@ constexpr float kFarConfirmScore = 0.7f;
 // when it is at least vision.min_face_px and the back model scores it this high.
 constexpr float kFarAloneScore = 0.72f;
 
+// The square `scale` × the box's larger side about its centre, clipped to the image.
+cv::Rect square_about(const cv::Rect2f& box, float scale, const cv::Mat& image) {
+  const float side = scale * std::max(box.width, box.height);
+  return cv::Rect(cv::Rect2f(box.x + 0.5f * box.width - 0.5f * side,
+                             box.y + 0.5f * box.height - 0.5f * side, side, side)) &
+         cv::Rect(0, 0, image.cols, image.rows);
+}
+
 bool duplicate(const std::vector<FaceBox>& faces, const cv::Rect2f& box) {
   for (const FaceBox& f : faces)
     if (iou(f.box, box) > 0.3f) return true;
@@ -301,11 +309,7 @@ std::vector<FaceBox> FaceAnalyzer::far_faces(const cv::Mat& image) {
   const cv::Rect whole(0, 0, image.cols, image.rows);
   std::vector<FaceBox> out;
   for (const FaceBox& f : far_->detect(image, whole)) {
-    const float side = kFarConfirmScale * std::max(f.box.width, f.box.height);
-    const cv::Rect around =
-        cv::Rect(cv::Rect2f(f.box.x + 0.5f * f.box.width - 0.5f * side,
-                            f.box.y + 0.5f * f.box.height - 0.5f * side, side, side)) &
-        whole;
+    const cv::Rect around = square_about(f.box, kFarConfirmScale, image);
     if (around.width < 8 || around.height < 8) continue;
     const FaceBox* best = nullptr;
     const std::vector<FaceBox> again = detector_->detect(image, around);
@@ -340,11 +344,7 @@ bool FaceAnalyzer::confirmed_small(const cv::Mat& image, const FaceBox& face) {
   // a third of the detector's input; only a face found there again (overlapping it) stands; the
   // tile's detection is kept. Small non-faces that score in one tile seldom score in the other
   // view (on the face-free images: a 38-px box on a motorcycle at 0.82).
-  const float side = kConfirmScale * std::max(face.box.width, face.box.height);
-  const cv::Rect around =
-      cv::Rect(cv::Rect2f(face.box.x + 0.5f * face.box.width - 0.5f * side,
-                          face.box.y + 0.5f * face.box.height - 0.5f * side, side, side)) &
-      cv::Rect(0, 0, image.cols, image.rows);
+  const cv::Rect around = square_about(face.box, kConfirmScale, image);
   for (const FaceBox& again : detector_->detect(image, around))
     if (iou(again.box, face.box) > 0.3f) return true;
   return false;

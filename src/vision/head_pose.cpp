@@ -127,9 +127,9 @@ void update_angles(HeadPose& pose) {
   pose.yaw_rad = rel.x();
   pose.pitch_rad = rel.y();
   pose.roll_rad = rel.z();
-  const Eigen::Vector3d s = ypr_of(sight_frame(pose.position_m).transpose() * pose.rotation);
-  pose.sight_yaw_rad = s.x();
-  pose.sight_pitch_rad = s.y();
+  const SightAngles s = sight_angles_of(pose);
+  pose.sight_yaw_rad = s.yaw_rad;
+  pose.sight_pitch_rad = s.pitch_rad;
 }
 
 Eigen::Matrix3d sight_frame(const Eigen::Vector3d& position_m) {

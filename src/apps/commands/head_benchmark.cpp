@@ -83,8 +83,8 @@ int run_head_benchmark(const HeadBenchmarkOptions& o) {
   try {
     vision::AnalyzerOptions ao = vision::AnalyzerOptions::head(config.vision);
     ao.pose_model = o.pose_model;
+    ao.fine_tiles_per_frame = 0;  // the portraits' analyzer below searches as a still image too
     analyzers = single_frame_analyzers(ao, jobs);
-    ao.fine_tiles_per_frame = 0;
     // Textures: BlazeFace + dlib on the portrait, whatever detector is benchmarked.
     vision::AnalyzerOptions po = ao;
     po.detector = FaceDetectorKind::kBlazeFace;
@@ -278,6 +278,9 @@ int run_pose_training(const PoseTrainCommandOptions& o) {
   if (!o.samples.empty() && read_samples(o.samples, samples)) {
     std::cerr << me << ": " << samples.size() << " samples read from " << o.samples << "\n";
   } else {
+    if (!o.samples.empty() && std::filesystem::exists(o.samples))
+      std::cerr << me << ": warning: " << o.samples
+                << " is not a samples file of this version; rendering anew and replacing it\n";
     std::string why;
     const media::Plugin* media = media::plugin(&why);
     if (media == nullptr) {
